@@ -1,0 +1,160 @@
+"""The error analysis of one pose: twist, first order, screw, tool error, per-unit screws."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ._kinematics import error_jacobian, perturbed_tool_placement, tool_placement
+from ._machine import Machine
+from ._parameters import error_vector
+from ._screw import ErrorScrew, screw_from_twist
+
+
+@dataclass(frozen=True, eq=False)
+class ErrorAnalysis:
+    """The error of the tool relative to the workpiece at one pose.
+
+    Twists are ``(v, w)``, linear (m) then angular (rad), shape (6,), in workpiece
+    coordinates unless said otherwise.
+
+    Attributes:
+        positions: Joint positions of the pose, ``{joint: m or rad}``.
+        errors: The error vector, shape (6n,), SI.
+        twist: Exact ``log6(D)``, ``T_wt_actual = D T_wt_nominal``.
+        first_order: ``J(q) errors``.
+        screw: The error screw of the exact twist.
+        tool_position: Nominal tool point in workpiece coordinates (m), shape (3,).
+        tool_position_error: Exact position error of the tool point (m), shape (3,).
+        unit_names: The units, in vector order.
+        unit_screws: Each unit's own error screw, in the unit's frame.
+        unit_twists: Each unit's first-order contribution to the twist, shape (n, 6).
+        jacobian: J(q), shape (6, 6n).
+    """
+
+    positions: dict[str, float]
+    errors: np.ndarray
+    twist: np.ndarray
+    first_order: np.ndarray
+    screw: ErrorScrew
+    tool_position: np.ndarray
+    tool_position_error: np.ndarray
+    unit_names: tuple[str, ...]
+    unit_screws: tuple[ErrorScrew, ...]
+    unit_twists: np.ndarray
+    jacobian: np.ndarray
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, ErrorAnalysis):
+            return NotImplemented
+        return (
+            self.positions == other.positions
+            and self.unit_names == other.unit_names
+            and self.screw == other.screw
+            and self.unit_screws == other.unit_screws
+            and all(
+                np.array_equal(getattr(self, f), getattr(other, f))
+                for f in ("errors", "twist", "first_order", "tool_position",
+                          "tool_position_error", "unit_twists", "jacobian")
+            )
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    @property
+    def first_order_screw(self) -> ErrorScrew:
+        """The error screw of the first-order twist."""
+        return screw_from_twist(self.first_order)
+
+    @property
+    def tool_position_error_first_order(self) -> np.ndarray:
+        """First-order position error of the tool point, ``v + w x p`` (m), shape (3,)."""
+        v, w = self.first_order[:3], self.first_order[3:]
+        return v + np.cross(w, self.tool_position)
+
+    @property
+    def orientation_error(self) -> float:
+        """Angle of the tool's orientation error, ``|w|`` (rad)."""
+        return float(np.linalg.norm(self.twist[3:]))
+
+    def unit_screw(self, name: str) -> ErrorScrew:
+        """The own error screw of the unit of that joint, in its frame."""
+        return self.unit_screws[self.unit_names.index(name)]
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready values in SI (m, rad; pitch m/rad, None when infinite)."""
+        return {
+            "positions": self.positions,
+            "twist": {"linear": _l(self.twist[:3]), "angular": _l(self.twist[3:])},
+            "first_order": {"linear": _l(self.first_order[:3]), "angular": _l(self.first_order[3:])},
+            "screw": self.screw.to_dict(),
+            "tool_position": _l(self.tool_position),
+            "tool_position_error": _l(self.tool_position_error),
+            "tool_position_error_first_order": _l(self.tool_position_error_first_order),
+            "orientation_error": self.orientation_error,
+            "units": [
+                {
+                    "name": name,
+                    "errors": _l(self.errors[6 * i : 6 * i + 6]),
+                    "axial_translation": screw.axial_translation,
+                    "magnitude": screw.magnitude,
+                    "pitch": screw.to_dict()["pitch"],
+                    "screw": screw.to_dict(),
+                    "contribution": {
+                        "linear": _l(self.unit_twists[i, :3]),
+                        "angular": _l(self.unit_twists[i, 3:]),
+                    },
+                }
+                for i, (name, screw) in enumerate(zip(self.unit_names, self.unit_screws, strict=True))
+            ],
+        }
+
+
+def _l(vector: np.ndarray) -> list[float]:
+    return [float(x) for x in vector]
+
+
+def analyze_errors(
+    machine: Machine,
+    errors: Mapping[str, object] | np.ndarray | None,
+    q: Mapping[str, object] | None = None,
+) -> ErrorAnalysis:
+    """The error twist and screw of the tool relative to the workpiece, exactly and to first order.
+
+    Args:
+        machine: The machine.
+        errors: Named values or an error vector; see :func:`error_vector`.
+        q: Joint positions ``{joint: value}`` (SI numbers or strings with units); joints not
+            given are at home.
+
+    Returns:
+        The analysis.
+    """
+    eps = error_vector(machine, errors)
+    positions = machine.positions(q)
+    config = machine.configuration(positions)
+    nominal = tool_placement(machine, config)
+    actual = perturbed_tool_placement(machine, eps, config)
+    twist = np.asarray(pin.log6(actual * nominal.inverse()).vector).copy()
+    J = error_jacobian(machine, config)
+    blocks = eps.reshape(machine.n_units, 6)
+    unit_twists = np.stack(
+        [J[:, 6 * i : 6 * i + 6] @ blocks[i] for i in range(machine.n_units)]
+    )
+    return ErrorAnalysis(
+        positions=positions,
+        errors=eps,
+        twist=twist,
+        first_order=J @ eps,
+        screw=screw_from_twist(twist),
+        tool_position=np.asarray(nominal.translation).copy(),
+        tool_position_error=np.asarray(actual.translation - nominal.translation).copy(),
+        unit_names=tuple(u.name for u in machine.units),
+        unit_screws=tuple(screw_from_twist(b) for b in blocks),
+        unit_twists=unit_twists,
+        jacobian=J,
+    )
+

@@ -1,0 +1,177 @@
+"""Exceptions and warnings of urdf_accuracy.
+
+Every error the package raises on bad input derives from :class:`UrdfAccuracyError`;
+each subclass keeps the offending data as attributes and says in its message what
+would have been valid.
+"""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+
+
+def _listing(values: Iterable[str], limit: int = 40) -> str:
+    values = list(values)
+    shown = ", ".join(values[:limit])
+    if len(values) > limit:
+        shown += f", ... ({len(values) - limit} more)"
+    return shown
+
+
+def _suggestion(name: str, valid: Iterable[str]) -> str:
+    close = difflib.get_close_matches(name, list(valid), n=3, cutoff=0.6)
+    return f" Did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
+
+
+class UrdfAccuracyError(Exception):
+    """Base class of every error raised by urdf_accuracy on bad input."""
+
+
+class UrdfAccuracyWarning(UserWarning):
+    """Base class of the warnings of urdf_accuracy."""
+
+
+class MeshNotFoundWarning(UrdfAccuracyWarning):
+    """Mesh files of a URDF could not be found; the kinematics load regardless."""
+
+
+class MachineFileError(UrdfAccuracyError):
+    """A machine file is missing, unreadable or not well-formed XML.
+
+    Attributes:
+        path: The file.
+        reason: What is wrong with it.
+    """
+
+    def __init__(self, path: str, reason: str):
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"{self.path}: {reason}")
+
+
+class MachineFileNotFound(MachineFileError, FileNotFoundError):
+    """The machine file does not exist."""
+
+    def __init__(self, path: str):
+        super().__init__(path, "no such file; give the path of a URDF file")
+
+
+class UrdfStructureError(UrdfAccuracyError):
+    """A URDF is well-formed XML but not a machine this package can model.
+
+    Attributes:
+        path: The file.
+        element: The offending element (a joint or link name), if any.
+    """
+
+    def __init__(self, path: str, message: str, element: str | None = None):
+        self.path = str(path)
+        self.element = element
+        super().__init__(f"{self.path}: {message}")
+
+
+class FrameNotFound(UrdfAccuracyError, KeyError):
+    """A frame name that the machine does not have.
+
+    Attributes:
+        name: The name asked for.
+        role: What the frame was asked for (``"tool"``, ``"workpiece"``, ...).
+        valid: Every valid frame name.
+    """
+
+    def __init__(self, name: str, role: str, valid: Iterable[str]):
+        self.name = name
+        self.role = role
+        self.valid = list(valid)
+        super().__init__(name)
+
+    def __str__(self) -> str:
+        return (
+            f"{self.role} frame {self.name!r} is not in the machine."
+            f"{_suggestion(self.name, self.valid)} Valid frames: {_listing(self.valid, 200)}"
+        )
+
+
+class AmbiguousFrame(UrdfAccuracyError):
+    """A functional frame could not be found unambiguously.
+
+    Attributes:
+        role: ``"tool"`` or ``"workpiece"``.
+        candidates: The frames it could be.
+    """
+
+    def __init__(self, path: str, role: str, candidates: Iterable[str]):
+        self.path = str(path)
+        self.role = role
+        self.candidates = list(candidates)
+        option = "--tool" if role == "tool" else "--workpiece"
+        super().__init__(
+            f"{self.path}: cannot tell which frame is the {role}; candidates: "
+            f"{_listing(self.candidates)}. Name it with {role}=... (command line: {option} NAME)."
+        )
+
+
+class ParameterNotFound(UrdfAccuracyError, KeyError):
+    """An error parameter name that the machine does not have.
+
+    Attributes:
+        name: The name given.
+        valid: Every valid parameter name.
+    """
+
+    def __init__(self, name: str, valid: Iterable[str], source: str | None = None):
+        self.name = name
+        self.valid = list(valid)
+        self.source = source
+        super().__init__(name)
+
+    def __str__(self) -> str:
+        where = f"{self.source}: " if self.source else ""
+        return (
+            f"{where}unknown error parameter {self.name!r}.{_suggestion(self.name, self.valid)}"
+            f" Valid parameters: {_listing(self.valid, 400)}"
+        )
+
+
+class JointNotFound(UrdfAccuracyError, KeyError):
+    """A joint position given for a joint that is not a settable unit of the machine.
+
+    Attributes:
+        name: The name given.
+        valid: The joints whose positions can be set.
+    """
+
+    def __init__(self, name: str, valid: Iterable[str], reason: str | None = None):
+        self.name = name
+        self.valid = list(valid)
+        self.reason = reason
+        super().__init__(name)
+
+    def __str__(self) -> str:
+        reason = self.reason or f"joint {self.name!r} is not a meta-action unit of the machine"
+        return f"{reason}.{_suggestion(self.name, self.valid)} Valid joints: {_listing(self.valid)}"
+
+
+class QuantityError(UrdfAccuracyError, ValueError):
+    """A value that is not a finite number with a valid unit.
+
+    Attributes:
+        value: The value given.
+        name: What it was given for (a parameter or joint name), if known.
+    """
+
+    def __init__(self, value: object, message: str, name: str | None = None):
+        self.value = value
+        self.name = name
+        where = f"{name}: " if name else ""
+        super().__init__(f"{where}{message}")
+
+
+class ErrorsFileError(UrdfAccuracyError):
+    """An errors file that cannot be read (missing, not JSON or TOML, wrong shape)."""
+
+    def __init__(self, path: str, reason: str):
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"{self.path}: {reason}")
