@@ -175,3 +175,41 @@ class ErrorsFileError(UrdfAccuracyError):
         self.path = str(path)
         self.reason = reason
         super().__init__(f"{self.path}: {reason}")
+
+
+class MappingConfigError(UrdfAccuracyError, ValueError):
+    """A setting of the accuracy mapping that cannot be used (cost, bounds, target, options).
+
+    Attributes:
+        setting: The setting (``"cost a of X.dy"``, ``"length bounds"``, ``"target"``, ...).
+        value: The value given.
+    """
+
+    def __init__(self, setting: str, value: object, message: str, source: str | None = None):
+        self.setting = setting
+        self.value = value
+        self.source = source
+        where = f"{source}: " if source else ""
+        super().__init__(f"{where}{setting}: {message}")
+
+
+class InfeasibleTarget(UrdfAccuracyError):
+    """No allocation within the bounds meets the accuracy target.
+
+    Attributes:
+        target: The target asked for (SI, or the paper's units for the paper formulation).
+        best: The best accuracy reachable, at the tightest bounds (same units).
+        quantity: What the target bounds (``"position accuracy"``, ``"m_E"``, ...).
+        unit: The unit of ``target`` and ``best`` as printed.
+    """
+
+    def __init__(self, quantity: str, target: float, best: float, unit: str, hint: str = ""):
+        self.quantity = quantity
+        self.target = float(target)
+        self.best = float(best)
+        self.unit = unit
+        super().__init__(
+            f"no allocation within the bounds meets the {quantity} target {target:.6g} {unit}: "
+            f"the best reachable, at the tightest bounds, is {best:.6g} {unit}. "
+            + (hint or "Loosen the target or tighten the lower bounds.")
+        )

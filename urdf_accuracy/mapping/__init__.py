@@ -1,0 +1,12 @@
+"""Accuracy mapping: from an accuracy target to the accuracy of every meta-action unit.
+
+Two formulations (MODEL.md §5-7): the paper's (Zhou et al. 2020, as written, in mm and rad)
+and a physically consistent tolerance allocation (worst case over the tolerance box and the
+workspace), both solved with NSGA-II (pymoo) on vectorised objectives; the tolerance one is
+convex and also solved exactly (scipy) as a reference front.
+"""
+
+from ._api import map_accuracy
+from ._result import MappingDesign, MappingResult, UnitAccuracy
+
+__all__ = ["MappingDesign", "MappingResult", "UnitAccuracy", "map_accuracy"]

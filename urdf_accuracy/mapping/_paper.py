@@ -1,0 +1,216 @@
+"""The paper's formulation (Zhou et al. 2020, eq. 16; MODEL.md §5-6), kept as written.
+
+Variables: the six components ``dx dy dz da db dg`` of every unit, in the paper's units
+(translations in mm, angles in rad). At one pose q (home by default) with the first-order
+error Jacobian J (rows v, w; converted to mm where they carry lengths):
+
+* ``m_E = |w|`` of the first-order twist ``J eps`` (rad), constrained by ``m_E <= dE`` with
+  dE a length in mm (the paper's own comparison of radians with millimetres);
+* ``f1 = (t_x + t_y + t_z) / m_E`` with ``(t, w) = J eps'``, ``eps'_j = (dx da, dy db, dz dg,
+  da, db, dg)``: the paper's product terms (its eq. 5's units slip). On the paper's pallet
+  changer (every frame at the origin) ``t_x = x1 x4 + x7 x10 + x13 x16 + x19 x22`` as printed.
+  Alternatively (``f1="axial"``) eq. (12)'s ``d_E = |w . v| / |w|`` of the first-order twist
+  ``(v, w) = J eps`` (mm): the translation along the error screw's axis;
+* ``cost = sum_i a exp(-e_i / b)``, e_i unit i's own translation along its error-screw axis
+  ``(v_i . w_i) / |w_i|`` (mm), a = 1.2, b = 1.6.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import lsq_linear
+
+from .._kinematics import error_jacobian
+from .._machine import Machine
+from .._parameters import COMPONENTS, ErrorParameter
+from ..exceptions import InfeasibleTarget, MappingConfigError, UrdfStructureError
+
+MM = 1e-3
+#: The paper's settings (MODEL.md §6): cost a, b (mm), target dE (mm), bounds (mm or rad).
+PAPER_A, PAPER_B, PAPER_TARGET_MM, PAPER_UPPER = 1.2, 1.6, 0.005, 0.005
+
+#: The design the paper reports (its Table 1; MODEL.md §6), mm and rad, dx dy dz da db dg.
+PAPER_DESIGN = {
+    "A1": (0.00154, 0.00166, 0.00364, 0.00151, 0.00095, 0.00071),
+    "A2": (0.00230, 0.00106, 0.00042, 0.00011, 0.00012, 0.00013),
+    "A3": (0.00264, 0.00074, 0.00063, 0.00033, 0.00010, 0.00016),
+    "A4": (0.00125, 0.00322, 0.00232, 0.00101, 0.00191, 0.00066),
+}
+_TINY = 1e-300
+
+
+class PaperFormulation:
+    """Objectives ``(f1, cost)`` and the constraint ``m_E <= dE``, vectorised.
+
+    Attributes:
+        parameters: The variables: six per unit, unit by unit (dx dy dz da db dg).
+        lower, upper: Bounds in the paper's units (mm, rad), shape (N,).
+        target: dE (the paper's number, mm, compared with m_E in rad).
+        a, b: Cost coefficients (b in mm).
+        f1: ``"paper"`` or ``"axial"``.
+        positions: The pose (SI).
+    """
+
+    name = "paper"
+    objective_names = ("f1", "cost")
+
+    def __init__(
+        self,
+        machine: Machine,
+        positions: dict[str, float],
+        lower: np.ndarray,
+        upper: np.ndarray,
+        target_mm: float,
+        a: float = PAPER_A,
+        b_mm: float = PAPER_B,
+        f1: str = "paper",
+    ):
+        if f1 not in ("paper", "axial"):
+            raise MappingConfigError("f1", f1, "valid choices: 'paper' (the paper's "
+                                     "(t_x + t_y + t_z) / m_E) or 'axial' (eq. 12's d_E)")
+        self.machine = machine
+        self.f1 = f1
+        self.positions = dict(positions)
+        self.parameters = _six_per_unit(machine)
+        self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
+        self.target = float(target_mm)
+        self.a, self.b = float(a), float(b_mm)
+        self.variable_units = tuple("mm" if p.kind == "length" else "rad" for p in self.parameters)
+        self.n_units = len(self.parameters) // 6
+        # First-order Jacobian restricted to the variables, converted to mm for lengths.
+        J = error_jacobian(machine, machine.configuration(self.positions))
+        J = J[:, [p.index for p in self.parameters]]
+        scale_rows = np.array([1 / MM] * 3 + [1.0] * 3)
+        scale_cols = np.array([MM if p.kind == "length" else 1.0 for p in self.parameters])
+        self.jacobian = scale_rows[:, None] * J * scale_cols[None, :]
+        self._angle_rows = self.jacobian[3:, :]
+        self.search_upper = self.upper
+        self._anchor = self._closest_to_target()
+        best = float(self.orientation(self._anchor[None])[0])
+        if best > self.target:
+            raise InfeasibleTarget(
+                "m_E (paper formulation, rad against mm)", self.target, best, "(rad vs mm)"
+            )
+
+    n_constraints = 1
+
+    def twist(self, X: np.ndarray) -> np.ndarray:
+        """First-order twist ``J eps`` (mm, rad), shape (pop, 6)."""
+        return np.atleast_2d(X) @ self.jacobian.T
+
+    def orientation(self, X: np.ndarray) -> np.ndarray:
+        """``m_E = |w|`` (rad), shape (pop,)."""
+        return np.linalg.norm(np.atleast_2d(X) @ self._angle_rows.T, axis=1)
+
+    def unit_axial(self, X: np.ndarray) -> np.ndarray:
+        """Each unit's own translation along its error-screw axis e_i (mm), shape (pop, n)."""
+        blocks = np.atleast_2d(X).reshape(-1, self.n_units, 6)
+        v, w = blocks[..., :3], blocks[..., 3:]
+        return (v * w).sum(-1) / np.maximum(np.linalg.norm(w, axis=-1), _TINY)
+
+    def evaluate(self, X: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Objectives (pop, 2) = (f1, cost) and constraints (pop, 1), <= 0 feasible."""
+        X = np.atleast_2d(X)
+        m_E = self.orientation(X)
+        if self.f1 == "paper":
+            blocks = X.reshape(-1, self.n_units, 6)
+            products = blocks[..., :3] * blocks[..., 3:]
+            primed = np.concatenate([products, blocks[..., 3:]], axis=-1).reshape(X.shape)
+            t = primed @ self.jacobian[:3, :].T
+            f1 = t.sum(axis=1) / np.maximum(m_E, _TINY)
+        else:
+            twist = self.twist(X)
+            f1 = np.abs((twist[:, :3] * twist[:, 3:]).sum(1)) / np.maximum(m_E, _TINY)
+        cost = (self.a * np.exp(-self.unit_axial(X) / self.b)).sum(axis=1)
+        return np.column_stack([f1, cost]), (m_E - self.target)[:, None]
+
+    def measures(self, X: np.ndarray) -> dict[str, np.ndarray]:
+        """``m_E`` (rad) and eq. (12)'s ``d_E`` (mm) of designs."""
+        twist = self.twist(X)
+        m_E = np.linalg.norm(twist[:, 3:], axis=1)
+        d_E = (twist[:, :3] * twist[:, 3:]).sum(1) / np.maximum(m_E, _TINY)
+        return {"m_E": m_E, "d_E": d_E}
+
+    def anchor(self) -> np.ndarray:
+        """A feasible design: the one of least m_E within the bounds."""
+        return self._anchor.copy()
+
+    @property
+    def free(self) -> np.ndarray:
+        """No variable is free of the objectives here."""
+        return np.zeros(len(self.parameters), dtype=bool)
+
+    def unit_table(self, x: np.ndarray) -> list[dict[str, object]]:
+        """Per unit: the six components (mm, rad) and e_i (mm), like the paper's Table 1."""
+        e = self.unit_axial(x[None])[0]
+        out = []
+        for i in range(self.n_units):
+            params = self.parameters[6 * i : 6 * i + 6]
+            out.append({
+                "name": params[0].unit,
+                "components": {p.name.rsplit(".", 1)[1]: float(x[6 * i + c])
+                               for c, p in enumerate(params)},
+                "component_units": {c: ("mm" if k < 3 else "rad")
+                                    for k, c in enumerate(COMPONENTS)},
+                "value": float(e[i]),
+                "value_unit": "mm",
+                "value_meaning": "e: translation along the unit's own error-screw axis (eq. 12)",
+            })
+        return out
+
+    def design_vector(self, values: dict[str, tuple[float, ...]]) -> np.ndarray:
+        """A design vector from ``{unit: six values (mm, rad)}``."""
+        x = np.zeros(len(self.parameters))
+        for i in range(self.n_units):
+            x[6 * i : 6 * i + 6] = values[self.parameters[6 * i].unit]
+        return x
+
+    def paper_design(self) -> np.ndarray | None:
+        """The paper's reported design, where the machine's units are the paper's A1..A4."""
+        names = [self.parameters[6 * i].unit for i in range(self.n_units)]
+        if names != list(PAPER_DESIGN):
+            return None
+        return self.design_vector(PAPER_DESIGN)
+
+    def settings(self) -> dict[str, object]:
+        """The formulation's settings, JSON-ready, in the paper's units."""
+        return {
+            "target": self.target,
+            "target_unit": "mm (compared with m_E in rad, as in the paper)",
+            "f1": self.f1,
+            "cost_a": self.a,
+            "cost_b": self.b,
+            "cost_b_unit": "mm",
+            "lower": {"length": float(self.lower[0]), "angle": float(self.lower[3])},
+            "upper": {"length": float(self.upper[0]), "angle": float(self.upper[3])},
+            "bounds_units": {"length": "mm", "angle": "rad"},
+            "positions": self.positions,
+        }
+
+    def _closest_to_target(self) -> np.ndarray:
+        """The design of least m_E in the box (bounded least squares, exact)."""
+        angles = np.array([p.kind == "angle" for p in self.parameters])
+        x = 0.5 * (self.lower + self.upper)
+        A = self._angle_rows[:, angles]
+        if np.any(A):
+            solution = lsq_linear(A, np.zeros(3), bounds=(self.lower[angles], self.upper[angles]))
+            x[angles] = solution.x
+        else:
+            x[angles] = self.lower[angles]
+        return x
+
+
+def _six_per_unit(machine: Machine) -> tuple[ErrorParameter, ...]:
+    out = []
+    by_name = {p.name: p for p in machine.parameters}
+    for unit in machine.units:
+        for component in COMPONENTS:
+            parameter = by_name.get(f"{unit.name}.{component}")
+            if parameter is None:
+                raise UrdfStructureError(
+                    str(machine.path), f"unit {unit.name!r} has no parameter "
+                    f"'{unit.name}.{component}': the paper formulation needs the six "
+                    "components dx dy dz da db dg of every unit", unit.name,
+                )
+            out.append(parameter)
+    return tuple(out)

@@ -1,0 +1,72 @@
+"""A PNG (or SVG, PDF) plot of a mapping's front, with the reference and the paper's design."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from ..exceptions import MappingConfigError
+
+if TYPE_CHECKING:
+    from ._result import MappingResult
+
+_FORMATS = (".png", ".svg", ".pdf")
+
+
+def plot_front(result: MappingResult, path: str | os.PathLike) -> Path:
+    """Plot the NSGA-II front of a result to a file.
+
+    The x axis is the accuracy objective (``f1`` in mm for the paper formulation, the
+    worst-case position accuracy in um for the tolerance formulation), the y axis the cost.
+    The exact reference front is drawn as a line, the selected design and the paper's design
+    as markers.
+
+    Raises:
+        MappingConfigError: The file does not end in .png, .svg or .pdf.
+        ImportError: matplotlib is not installed (with how to install it).
+    """
+    path = Path(path)
+    if path.suffix.lower() not in _FORMATS:
+        raise MappingConfigError("plot file", str(path), "give a file ending in .png, .svg or .pdf")
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as exc:  # pragma: no cover - matplotlib is a dependency
+        raise ImportError(
+            "plotting the front needs matplotlib: pip install matplotlib"
+        ) from exc
+
+    if result.formulation == "paper":
+        x_index, y_index, scale, x_label = 0, 1, 1.0, "f1 (mm, the paper's units)"
+    else:
+        x_index, y_index, scale, x_label = 1, 0, 1e6, "worst-case position accuracy (um)"
+    F = result.pareto_front
+    figure, axes = plt.subplots(figsize=(6.4, 4.4), dpi=120)
+    if result.reference_front is not None:
+        R = result.reference_front[result.reference_front[:, x_index].argsort()]
+        axes.plot(R[:, x_index] * scale, R[:, y_index], "-", color="0.3", lw=1.2,
+                  label="exact reference front (scipy)")
+    axes.plot(F[:, x_index] * scale, F[:, y_index], "o", ms=3.5, color="tab:blue",
+              label=f"NSGA-II front ({len(F)} designs, {result.evaluations} evaluations)")
+    s = result.pareto_front[result.selected_index]
+    axes.plot(s[x_index] * scale, s[y_index], "*", ms=13, color="tab:red",
+              label=f"selected ({result.selection})")
+    if result.paper_design is not None:
+        p = [result.paper_design.objectives[n] for n in result.objective_names]
+        axes.plot(p[x_index] * scale, p[y_index], "D", ms=7, mfc="none", color="tab:green",
+                  label="the paper's design")
+    axes.set_xlabel(x_label)
+    axes.set_ylabel("cost")
+    title = f"Accuracy mapping, {result.formulation} formulation"
+    if result.hypervolume_ratio is not None:
+        title += f" (HV ratio {result.hypervolume_ratio:.4f})"
+    axes.set_title(title)
+    axes.grid(True, alpha=0.3)
+    axes.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(path)
+    plt.close(figure)
+    return path

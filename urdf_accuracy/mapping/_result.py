@@ -1,0 +1,265 @@
+"""The result of an accuracy mapping: Pareto set and front, selected design, JSON and CSV."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class UnitAccuracy:
+    """The accuracy one meta-action unit must have (a row of the paper's Table 1).
+
+    Attributes:
+        name: The unit (joint) name.
+        components: ``{component: value}`` (``dx dy dz da db dg``, and any further parameters).
+        component_units: ``{component: unit}`` (``"mm"``/``"rad"`` for the paper formulation,
+            ``"m"``/``"rad"`` for the tolerance formulation).
+        value: The synthesised value of the unit.
+        value_unit: Its unit.
+        value_meaning: What the synthesised value is.
+    """
+
+    name: str
+    components: dict[str, float]
+    component_units: dict[str, str]
+    value: float
+    value_unit: str
+    value_meaning: str
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready."""
+        return dict(self.__dict__)
+
+
+@dataclass(frozen=True)
+class MappingDesign:
+    """One design: its objectives, variables and further measures.
+
+    Attributes:
+        objectives: ``{objective name: value}`` (see :attr:`MappingResult.objective_units`).
+        variables: ``{parameter name: value}`` in the result's variable units.
+        measures: Further figures (``m_E``, ``d_E`` for the paper formulation; the worst-case
+            ``orientation`` for the tolerance formulation).
+        units: The per-unit table (the selected design only; otherwise empty).
+    """
+
+    objectives: dict[str, float]
+    variables: dict[str, float]
+    measures: dict[str, float] = field(default_factory=dict)
+    units: tuple[UnitAccuracy, ...] = ()
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready; ``units`` only where there is a table."""
+        out: dict[str, object] = {
+            "objectives": self.objectives, "variables": self.variables, "measures": self.measures
+        }
+        if self.units:
+            out["units"] = [u.to_dict() for u in self.units]
+        return out
+
+
+@dataclass(frozen=True, eq=False)
+class MappingResult:
+    """The outcome of :func:`~urdf_accuracy.map_accuracy`.
+
+    Attributes:
+        formulation: ``"paper"`` or ``"tolerance"``.
+        settings: Every setting of the run, the seed included, so that it can be repeated.
+        objective_names: The two objectives (``("f1", "cost")`` or ``("cost", "accuracy")``).
+        objective_units: ``{objective: unit}``.
+        parameter_names: The variables, ``<joint>.<component>``.
+        variable_units: The unit of each variable.
+        pareto_set: The non-dominated feasible designs, shape (K, N).
+        pareto_front: Their objectives, shape (K, 2).
+        measures: ``{name: values shape (K,)}`` of further figures of the designs.
+        measure_units: ``{name: unit}``.
+        selected_index: Row of the selected design.
+        selection: ``"knee"`` or ``"cheapest"``.
+        selected_units: The per-unit table of the selected design.
+        evaluations: Designs evaluated by NSGA-II.
+        poses: The poses of the worst case (tolerance formulation), ``[{joint: SI}]``.
+        reference_front: The exact front (tolerance formulation), shape (L, 2).
+        reference_set: Its designs, shape (L, N).
+        hypervolume_ratio: Hypervolume of the NSGA-II front over that of the reference front.
+        hypervolume_reference_point: The common reference point, in objective units.
+        paper_design: The paper's reported design, evaluated (paper formulation on the paper's
+            machine), as a :class:`MappingDesign`; else None.
+        wall_time: Seconds the mapping took.
+    """
+
+    formulation: str
+    settings: dict[str, object]
+    objective_names: tuple[str, str]
+    objective_units: dict[str, str]
+    parameter_names: tuple[str, ...]
+    variable_units: tuple[str, ...]
+    pareto_set: np.ndarray
+    pareto_front: np.ndarray
+    measures: dict[str, np.ndarray]
+    measure_units: dict[str, str]
+    selected_index: int
+    selection: str
+    selected_units: tuple[UnitAccuracy, ...]
+    evaluations: int
+    poses: list[dict[str, float]] | None = None
+    reference_front: np.ndarray | None = None
+    reference_set: np.ndarray | None = None
+    hypervolume_ratio: float | None = None
+    hypervolume_reference_point: tuple[float, float] | None = None
+    paper_design: MappingDesign | None = None
+    wall_time: float = 0.0
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, MappingResult):
+            return NotImplemented
+        return self.to_dict() == other.to_dict()
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def design(self, i: int) -> MappingDesign:
+        """Row i of the Pareto set as a design (with the unit table for the selected one)."""
+        return MappingDesign(
+            objectives={n: float(v) for n, v in zip(self.objective_names, self.pareto_front[i],
+                                                    strict=True)},
+            variables={n: float(v) for n, v in zip(self.parameter_names, self.pareto_set[i],
+                                                   strict=True)},
+            measures={n: float(v[i]) for n, v in self.measures.items()},
+            units=self.selected_units if i == self.selected_index else (),
+        )
+
+    @property
+    def front(self) -> list[MappingDesign]:
+        """Every design of the Pareto set, in order of the first objective."""
+        return [self.design(i) for i in range(len(self.pareto_front))]
+
+    @property
+    def selected(self) -> MappingDesign:
+        """The selected design (the knee, or the cheapest)."""
+        return self.design(self.selected_index)
+
+    def to_dict(self) -> dict[str, object]:
+        """The JSON document of the result (see ``docs/mapping.md`` for the schema)."""
+        out: dict[str, object] = {
+            "formulation": self.formulation,
+            "settings": self.settings,
+            "objective_units": self.objective_units,
+            "variable_units": dict(zip(self.parameter_names, self.variable_units, strict=True)),
+            "measure_units": self.measure_units,
+            "front": [
+                {k: v for k, v in d.to_dict().items() if k != "units"} for d in self.front
+            ],
+            "selected": {**self.selected.to_dict(), "selection": self.selection},
+            "evaluations": self.evaluations,
+            "wall_time": self.wall_time,
+        }
+        if self.formulation == "tolerance":
+            out["poses"] = self.poses
+            out["reference"] = [
+                {
+                    "objectives": {n: float(v) for n, v in zip(self.objective_names, row,
+                                                               strict=True)},
+                    "variables": {n: float(v) for n, v in zip(self.parameter_names, t,
+                                                              strict=True)},
+                }
+                for row, t in zip(self.reference_front, self.reference_set, strict=True)
+            ]
+            out["hypervolume_ratio"] = self.hypervolume_ratio
+            out["hypervolume_reference_point"] = dict(
+                zip(self.objective_names, self.hypervolume_reference_point, strict=True)
+            )
+        if self.paper_design is not None:
+            out["paper_design"] = self.paper_design.to_dict()
+        return _clean(out)
+
+    def to_json(self) -> str:
+        """The JSON text of :meth:`to_dict`."""
+        return json.dumps(self.to_dict(), indent=2, allow_nan=False)
+
+    def to_csv(self) -> str:
+        """The CSV text of the front: one row per design, ``name [unit]`` headers."""
+        buffer = io.StringIO()
+        writer = csv.writer(buffer, lineterminator="\n")
+        headers = (
+            ["design", "selected"]
+            + [f"{n} [{self.objective_units[n]}]" for n in self.objective_names]
+            + [f"{n} [{self.measure_units[n]}]" for n in self.measures]
+            + [f"{n} [{u}]" for n, u in zip(self.parameter_names, self.variable_units,
+                                            strict=True)]
+        )
+        writer.writerow(headers)
+        for i in range(len(self.pareto_front)):
+            writer.writerow(
+                [i, int(i == self.selected_index)]
+                + [repr(float(v)) for v in self.pareto_front[i]]
+                + [repr(float(v[i])) for v in self.measures.values()]
+                + [repr(float(v)) for v in self.pareto_set[i]]
+            )
+        return buffer.getvalue()
+
+    def write(self, path: str | os.PathLike) -> Path:
+        """Write the JSON (``.json``) or the CSV of the front (``.csv``) to a file."""
+        path = Path(path)
+        suffix = path.suffix.lower()
+        text = self.to_json() + "\n" if suffix == ".json" else self.to_csv()
+        if suffix not in (".json", ".csv"):
+            from ..exceptions import MappingConfigError
+
+            raise MappingConfigError(
+                "output file", str(path), "give a file ending in .json or .csv"
+            )
+        path.write_text(text, encoding="utf-8")
+        return path
+
+    def plot(self, path: str | os.PathLike) -> Path:
+        """Plot the front (with the reference and the paper's design where they apply)."""
+        from ._plot import plot_front
+
+        return plot_front(self, path)
+
+    def reference_cost(self, accuracy: float) -> float | None:
+        """The exact optimal cost at a position accuracy (m), interpolated on the reference."""
+        if self.reference_front is None:
+            return None
+        ref = self.reference_front[np.argsort(self.reference_front[:, 1])]
+        return float(np.interp(accuracy, ref[:, 1], ref[:, 0]))
+
+
+def _clean(value: object) -> object:
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {str(k): _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _clean(value.tolist())
+    if isinstance(value, np.generic):
+        return _clean(value.item())
+    return value
+
+
+def knee_index(F: np.ndarray) -> int:
+    """The knee of a two-objective front: the point farthest from the line of its extremes.
+
+    Objectives are normalised to [0, 1] first; a front of one or two points gives its first.
+    """
+    F = np.asarray(F, dtype=float)
+    if len(F) <= 2:
+        return 0
+    span = F.max(axis=0) - F.min(axis=0)
+    N = (F - F.min(axis=0)) / np.where(span > 0, span, 1.0)
+    a, b = N[np.argmin(N[:, 0])], N[np.argmax(N[:, 0])]
+    direction = b - a
+    length = np.linalg.norm(direction)
+    if length == 0:
+        return 0
+    distance = np.abs(direction[0] * (N[:, 1] - a[1]) - direction[1] * (N[:, 0] - a[0])) / length
+    return int(np.argmax(distance))
