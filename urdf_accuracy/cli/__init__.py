@@ -12,10 +12,10 @@ import warnings
 from collections.abc import Sequence
 
 from ..exceptions import UrdfAccuracyError
-from . import _info, _screw
+from . import _info, _map, _screw
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
-COMMANDS = (_info, _screw)
+COMMANDS = (_info, _screw, _map)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -23,7 +23,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="urdf-accuracy",
         description="Kinematic accuracy of a machine tool from its URDF: meta-action units, "
-        "error twist and error screw of the tool relative to the workpiece.",
+        "error twist and error screw of the tool relative to the workpiece, accuracy mapping.",
     )
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
     for module in COMMANDS:

@@ -7,6 +7,7 @@ convex and also solved exactly (scipy) as a reference front.
 """
 
 from ._api import map_accuracy
+from ._cost import read_mapping_config
 from ._result import MappingDesign, MappingResult, UnitAccuracy
 
-__all__ = ["MappingDesign", "MappingResult", "UnitAccuracy", "map_accuracy"]
+__all__ = ["MappingDesign", "MappingResult", "UnitAccuracy", "map_accuracy", "read_mapping_config"]

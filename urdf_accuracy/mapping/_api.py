@@ -79,10 +79,13 @@ def map_accuracy(
         positions: Paper: the pose (default home).
         f1: Paper: ``"paper"`` for ``(t_x + t_y + t_z) / m_E`` or ``"axial"`` for eq. (12)'s
             d_E of the first-order twist.
-        pop, gen: NSGA-II population and generations (paper: 16 and 30; tolerance: 300, 100).
+        pop: NSGA-II population (paper: 16; tolerance: 300).
+        gen: NSGA-II generations (paper: 30; tolerance: 100).
         seed: Random seed (of NSGA-II and of the poses).
-        crossover_prob, crossover_eta: SBX probability and distribution index.
-        mutation_prob, mutation_eta: Polynomial mutation probability per variable and index.
+        crossover_prob: SBX probability per mating (0.9).
+        crossover_eta: SBX distribution index (20).
+        mutation_prob: Polynomial mutation probability per variable (0.1).
+        mutation_eta: Polynomial mutation distribution index (20).
         sampling: ``"feasible"`` (inside the feasible region) or ``"random"``.
         select: ``"knee"`` or ``"cheapest"`` (the cheapest design meeting the target).
         reference_levels: Tolerance: accuracy levels of the exact reference front.
@@ -105,45 +108,60 @@ def map_accuracy(
     if not isinstance(machine, Machine):
         machine = load_machine(machine)
     if formulation not in FORMULATIONS:
-        raise MappingConfigError("formulation", formulation,
-                                 f"valid formulations: {', '.join(FORMULATIONS)}")
+        raise MappingConfigError(
+            "formulation", formulation, f"valid formulations: {', '.join(FORMULATIONS)}"
+        )
     if select not in SELECTIONS:
         raise MappingConfigError("select", select, f"valid choices: {', '.join(SELECTIONS)}")
     if sampling not in ("feasible", "random"):
         raise MappingConfigError("sampling", sampling, "valid choices: feasible, random")
     pop = DEFAULT_POP[formulation] if pop is None else pop
     gen = DEFAULT_GEN[formulation] if gen is None else gen
-    for name, value in (("population", pop), ("generations", gen),
-                        ("reference levels", reference_levels)):
+    for name, value in (
+        ("population", pop),
+        ("generations", gen),
+        ("reference levels", reference_levels),
+    ):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
             raise MappingConfigError(name, value, "must be a positive whole number")
     if pop < 4:
         raise MappingConfigError("population", pop, "NSGA-II needs a population of at least 4")
-    for name, value in (("crossover probability", crossover_prob),
-                        ("mutation probability", mutation_prob)):
+    for name, value in (
+        ("crossover probability", crossover_prob),
+        ("mutation probability", mutation_prob),
+    ):
         if not 0.0 <= float(value) <= 1.0:
             raise MappingConfigError(name, value, "must be between 0 and 1")
     for name, value in (("crossover eta", crossover_eta), ("mutation eta", mutation_eta)):
         check_positive(value, name, None, None)
-    settings = NsgaSettings(pop=int(pop), gen=int(gen), seed=int(seed),
-                            crossover_prob=float(crossover_prob),
-                            crossover_eta=float(crossover_eta),
-                            mutation_prob=float(mutation_prob),
-                            mutation_eta=float(mutation_eta), sampling=sampling)
+    settings = NsgaSettings(
+        pop=int(pop),
+        gen=int(gen),
+        seed=int(seed),
+        crossover_prob=float(crossover_prob),
+        crossover_eta=float(crossover_eta),
+        mutation_prob=float(mutation_prob),
+        mutation_eta=float(mutation_eta),
+        sampling=sampling,
+    )
     if formulation == "paper":
         problem = _paper(machine, target, bounds, cost, positions, f1, source)
         pose_list = None
     else:
         if positions:
-            raise MappingConfigError("positions", positions, "the tolerance formulation takes "
-                                     "poses, not one position")
-        problem, pose_list = _tolerance(machine, target, orientation_target, bounds, cost,
-                                        poses, corners, seed, source)
+            raise MappingConfigError(
+                "positions", positions, "the tolerance formulation takes poses, not one position"
+            )
+        problem, pose_list = _tolerance(
+            machine, target, orientation_target, bounds, cost, poses, corners, seed, source
+        )
     outcome = run_nsga(problem, settings, progress=progress)
     if len(outcome.F) == 0:  # pragma: no cover - feasible sampling always holds the anchor
         raise MappingConfigError(
-            "search", formulation, f"NSGA-II ended {gen} generations without a feasible design;"
-            " use sampling='feasible' or more generations"
+            "search",
+            formulation,
+            f"NSGA-II ended {gen} generations without a feasible design;"
+            " use sampling='feasible' or more generations",
         )
     cost_column = problem.objective_names.index("cost")
     selected = (
@@ -162,8 +180,11 @@ def map_accuracy(
     }
     extra: dict[str, object] = {}
     if formulation == "tolerance":
-        all_settings.update(corners=corners, reference_levels=reference_levels,
-                            random_poses=poses if isinstance(poses, int) else None)
+        all_settings.update(
+            corners=corners,
+            reference_levels=reference_levels,
+            random_poses=poses if isinstance(poses, int) else None,
+        )
         reference = exact_front(problem, reference_levels)
         ratio, point = hypervolume_ratio(outcome.F, reference.objectives, problem)
         extra = {
@@ -179,8 +200,9 @@ def map_accuracy(
             F, _ = problem.evaluate(paper[None])
             extra["paper_design"] = MappingDesign(
                 objectives=dict(zip(problem.objective_names, F[0].tolist(), strict=True)),
-                variables={p.name: float(v) for p, v in zip(problem.parameters, paper,
-                                                             strict=True)},
+                variables={
+                    p.name: float(v) for p, v in zip(problem.parameters, paper, strict=True)
+                },
                 measures={k: float(v[0]) for k, v in problem.measures(paper[None]).items()},
                 units=tuple(UnitAccuracy(**row) for row in problem.unit_table(paper)),
             )
@@ -222,10 +244,12 @@ def hypervolume_ratio(
     Returns:
         ``(ratio, (cost, accuracy) of the reference point)``.
     """
-    nadir = np.array([
-        float(problem.cost_model.cost(problem.anchor())),
-        min(problem.target, float(problem.accuracy(problem.upper))),
-    ])
+    nadir = np.array(
+        [
+            float(problem.cost_model.cost(problem.anchor())),
+            min(problem.target, float(problem.accuracy(problem.upper))),
+        ]
+    )
     ideal = reference.min(axis=0)
     span = np.where(nadir - ideal > 0, nadir - ideal, 1.0)
     indicator = HV(ref_point=np.ones(2))
@@ -255,8 +279,11 @@ def _paper(machine, target, bounds, cost, positions, f1, source) -> PaperFormula
         unknown = set(cost) - {"a", "b"}
         if unknown:
             raise MappingConfigError(
-                "cost", dict(cost), f"the paper formulation has one a and one b (a length) for "
-                f"every unit; unknown key(s) {sorted(unknown)}", source,
+                "cost",
+                dict(cost),
+                f"the paper formulation has one a and one b (a length) for "
+                f"every unit; unknown key(s) {sorted(unknown)}",
+                source,
             )
         if "a" in cost:
             a = check_positive(cost["a"], "cost a", None, source)
@@ -266,8 +293,14 @@ def _paper(machine, target, bounds, cost, positions, f1, source) -> PaperFormula
     lower = np.tile([limits["length"][0] / MM] * 3 + [limits["angle"][0]] * 3, machine.n_units)
     upper = np.tile([limits["length"][1] / MM] * 3 + [limits["angle"][1]] * 3, machine.n_units)
     return PaperFormulation(
-        machine, machine.positions(positions), np.array(lower), np.array(upper), target_mm,
-        a=a, b_mm=b, f1=f1,
+        machine,
+        machine.positions(positions),
+        np.array(lower),
+        np.array(upper),
+        target_mm,
+        a=a,
+        b_mm=b,
+        f1=f1,
     )
 
 
@@ -278,11 +311,13 @@ def _tolerance(machine, target, orientation_target, bounds, cost, poses, corners
         try:
             orientation = parse_quantity(orientation_target, "angle", "orientation target")
         except QuantityError as exc:
-            raise MappingConfigError("orientation target", orientation_target, str(exc),
-                                     source) from None
+            raise MappingConfigError(
+                "orientation target", orientation_target, str(exc), source
+            ) from None
         if orientation <= 0:
-            raise MappingConfigError("orientation target", orientation_target,
-                                     "must be positive", source)
+            raise MappingConfigError(
+                "orientation target", orientation_target, "must be positive", source
+            )
     limits = bounds_from_config(bounds, TOLERANCE_BOUNDS, source)
     parameters = machine.parameters
     model = cost_model_from_config(parameters, cost, TOLERANCE_COST, source)
@@ -295,7 +330,8 @@ def _tolerance(machine, target, orientation_target, bounds, cost, poses, corners
     else:
         pose_list = [machine.positions(p) for p in poses]
     if not pose_list:
-        raise MappingConfigError("poses", poses, "no pose to evaluate: give poses > 0 or "
-                                 "include the corners")
+        raise MappingConfigError(
+            "poses", poses, "no pose to evaluate: give poses > 0 or include the corners"
+        )
     problem = ToleranceFormulation(machine, pose_list, lower, upper, model, target_m, orientation)
     return problem, pose_list

@@ -8,15 +8,24 @@ and per parameter.
 
 from __future__ import annotations
 
+import json
 import math
+import os
+import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from .._parameters import ErrorParameter
 from .._units import parse_quantity
 from ..exceptions import MappingConfigError, ParameterNotFound, QuantityError
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover
+    import tomli as tomllib
 
 KINDS = ("length", "angle")
 
@@ -60,8 +69,9 @@ def check_positive(value: object, setting: str, kind: str | None, source: str | 
     except (TypeError, ValueError) as exc:
         if isinstance(exc, QuantityError):
             raise MappingConfigError(setting, value, str(exc), source) from None
-        raise MappingConfigError(setting, value, f"expected a positive number, got {value!r}",
-                                 source) from None
+        raise MappingConfigError(
+            setting, value, f"expected a positive number, got {value!r}", source
+        ) from None
     if isinstance(value, bool) or not math.isfinite(number) or number <= 0.0:
         raise MappingConfigError(
             setting, value, f"must be a positive finite number, got {value!r}", source
@@ -89,12 +99,16 @@ def bounds_from_config(
     for kind, pair in (bounds or {}).items():
         if kind not in KINDS:
             raise MappingConfigError(
-                "bounds", kind, f"unknown kind {kind!r}; give bounds for 'length' or 'angle'",
+                "bounds",
+                kind,
+                f"unknown kind {kind!r}; give bounds for 'length' or 'angle'",
                 source,
             )
         if isinstance(pair, (str, bytes)) or not isinstance(pair, Sequence) or len(pair) != 2:
             raise MappingConfigError(
-                f"{kind} bounds", pair, "give two values (lower, upper), e.g. ('1um', '50um')",
+                f"{kind} bounds",
+                pair,
+                "give two values (lower, upper), e.g. ('1um', '50um')",
                 source,
             )
         try:
@@ -103,13 +117,17 @@ def bounds_from_config(
             raise MappingConfigError(f"{kind} bounds", pair, str(exc), source) from None
         if low < 0.0:
             raise MappingConfigError(
-                f"{kind} bounds", pair, f"the lower bound {pair[0]!r} is negative; a tolerance "
-                "is at least 0", source,
+                f"{kind} bounds",
+                pair,
+                f"the lower bound {pair[0]!r} is negative; a tolerance is at least 0",
+                source,
             )
         if low > high:
             raise MappingConfigError(
-                f"{kind} bounds", pair, f"the lower bound {pair[0]!r} is above the upper bound "
-                f"{pair[1]!r}", source,
+                f"{kind} bounds",
+                pair,
+                f"the lower bound {pair[0]!r} is above the upper bound {pair[1]!r}",
+                source,
             )
         if high <= 0.0:
             raise MappingConfigError(
@@ -154,10 +172,12 @@ def cost_model_from_config(
             raise MappingConfigError(
                 where, table, f"unknown key(s) {sorted(unknown)}; valid keys: 'a', 'b'", source
             )
-        value_a = check_positive(table["a"], f"cost a of {where}", None, source) if "a" in table \
-            else None
-        value_b = check_positive(table["b"], f"cost b of {where}", kind, source) if "b" in table \
-            else None
+        value_a = (
+            check_positive(table["a"], f"cost a of {where}", None, source) if "a" in table else None
+        )
+        value_b = (
+            check_positive(table["b"], f"cost b of {where}", kind, source) if "b" in table else None
+        )
         return value_a, value_b
 
     def apply(mask: np.ndarray, values: tuple[float | None, float | None]) -> None:
@@ -175,19 +195,59 @@ def cost_model_from_config(
         table = config.pop(name)
         if not isinstance(table, Mapping) or set(table) - set(KINDS):
             raise MappingConfigError(
-                f"unit {name}", table, "a unit's cost is a table of 'length' and/or 'angle' "
-                "tables, e.g. {'length': {'a': 2, 'b': '5um'}}", source,
+                f"unit {name}",
+                table,
+                "a unit's cost is a table of 'length' and/or 'angle' "
+                "tables, e.g. {'length': {'a': 2, 'b': '5um'}}",
+                source,
             )
         for kind, inner in table.items():
-            apply((owners == name) & (kinds == kind), entry(inner, f"{kind} parameters of {name}",
-                                                            kind))
+            apply(
+                (owners == name) & (kinds == kind),
+                entry(inner, f"{kind} parameters of {name}", kind),
+            )
     for name, table in config.items():
         parameter = by_name.get(name)
         if parameter is None:
             raise ParameterNotFound(
-                name, list(KINDS) + sorted(units) + list(by_name),
+                name,
+                list(KINDS) + sorted(units) + list(by_name),
                 f"{source}: cost configuration" if source else "cost configuration",
             )
-        apply(np.arange(len(parameters)) == parameters.index(parameter),
-              entry(table, name, parameter.kind))
+        apply(
+            np.arange(len(parameters)) == parameters.index(parameter),
+            entry(table, name, parameter.kind),
+        )
     return CostModel(a=a, b=b)
+
+
+def read_mapping_config(path: str | os.PathLike) -> dict[str, object]:
+    """A mapping configuration file (TOML or JSON) with ``cost`` and/or ``bounds`` tables.
+
+    Raises:
+        MappingConfigError: The file is missing, unreadable, or has other top-level keys.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise MappingConfigError(
+            "configuration file",
+            str(path),
+            "no such file; give a TOML or JSON file with [cost] and/or [bounds] tables",
+        )
+    text = path.read_text(encoding="utf-8")
+    try:
+        content = json.loads(text) if path.suffix.lower() == ".json" else tomllib.loads(text)
+    except (ValueError, tomllib.TOMLDecodeError) as exc:
+        raise MappingConfigError(
+            "configuration file", str(path), f"cannot be read: {exc}"
+        ) from None
+    if not isinstance(content, dict):
+        raise MappingConfigError("configuration file", str(path), "must hold a table")
+    unknown = set(content) - {"cost", "bounds"}
+    if unknown:
+        raise MappingConfigError(
+            "configuration file",
+            str(path),
+            f"unknown table(s) {sorted(unknown)}; valid: 'cost', 'bounds'",
+        )
+    return content

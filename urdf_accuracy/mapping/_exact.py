@@ -75,9 +75,14 @@ def solve_level(
         index = np.array(sorted(working))
         A, c = rows[index], limits[index]
         solution = minimize(
-            cost, u, jac=True, method="SLSQP", bounds=[(0.0, 1.0)] * int(k.sum()),
-            constraints=[{"type": "ineq", "fun": lambda x, A=A, c=c: c - A @ x,
-                          "jac": lambda x, A=A: -A}],
+            cost,
+            u,
+            jac=True,
+            method="SLSQP",
+            bounds=[(0.0, 1.0)] * int(k.sum()),
+            constraints=[
+                {"type": "ineq", "fun": lambda x, A=A, c=c: c - A @ x, "jac": lambda x, A=A: -A}
+            ],
             options={"ftol": 1e-14, "maxiter": 1000},
         )
         u = np.clip(solution.x, 0.0, 1.0)

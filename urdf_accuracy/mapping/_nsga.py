@@ -97,8 +97,11 @@ class _Problem(Problem):
         self.formulation = formulation
         self.span = formulation.search_upper - formulation.lower
         super().__init__(
-            n_var=len(formulation.lower), n_obj=2, n_ieq_constr=formulation.n_constraints,
-            xl=0.0, xu=1.0,
+            n_var=len(formulation.lower),
+            n_obj=2,
+            n_ieq_constr=formulation.n_constraints,
+            xl=0.0,
+            xu=1.0,
         )
 
     def designs(self, U: np.ndarray) -> np.ndarray:
@@ -115,7 +118,7 @@ class _FeasibleSampling(Sampling):
 
 
 def feasible_samples(problem: _Problem, n: int, rng: np.random.Generator) -> np.ndarray:
-    """n normalised designs inside the feasible region (see the module docstring)."""
+    """N normalised designs inside the feasible region (see the module docstring)."""
     f = problem.formulation
     anchor = (f.anchor() - f.lower) / np.where(problem.span > 0, problem.span, 1.0)
     U = rng.random((n, problem.n_var))
@@ -173,7 +176,7 @@ class _Progress(Callback):
 
 
 def progress_stream(progress: bool | None) -> TextIO | None:
-    """stderr when progress is wanted: True, or None and stderr is a terminal."""
+    """Stderr when progress is wanted: True, or None and stderr is a terminal."""
     if progress is None:
         progress = sys.stderr.isatty()
     return sys.stderr if progress else None
@@ -218,17 +221,28 @@ def run_nsga(
     )
     callback = _Progress(settings.gen, progress_stream(progress))
     result = minimize(
-        problem, algorithm, ("n_gen", settings.gen), seed=settings.seed, callback=callback,
-        verbose=False, save_history=False,
+        problem,
+        algorithm,
+        ("n_gen", settings.gen),
+        seed=settings.seed,
+        callback=callback,
+        verbose=False,
+        save_history=False,
     )
     evaluations = int(result.algorithm.evaluator.n_eval)
     opt = result.opt
-    feasible = opt.get("feasible").reshape(-1) if opt is not None and len(opt) else np.zeros(0, bool)
+    feasible = (
+        opt.get("feasible").reshape(-1) if opt is not None and len(opt) else np.zeros(0, bool)
+    )
     if not feasible.any():
         n = problem.n_var
-        return NsgaOutcome(np.zeros((0, n)), np.zeros((0, 2)),
-                           np.zeros((0, formulation.n_constraints)), evaluations,
-                           int(result.algorithm.n_gen))
+        return NsgaOutcome(
+            np.zeros((0, n)),
+            np.zeros((0, 2)),
+            np.zeros((0, formulation.n_constraints)),
+            evaluations,
+            int(result.algorithm.n_gen),
+        )
     U = opt.get("X")[feasible]
     X = problem.designs(U)
     F, G = formulation.evaluate(X)

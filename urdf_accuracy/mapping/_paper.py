@@ -66,8 +66,12 @@ class PaperFormulation:
         f1: str = "paper",
     ):
         if f1 not in ("paper", "axial"):
-            raise MappingConfigError("f1", f1, "valid choices: 'paper' (the paper's "
-                                     "(t_x + t_y + t_z) / m_E) or 'axial' (eq. 12's d_E)")
+            raise MappingConfigError(
+                "f1",
+                f1,
+                "valid choices: 'paper' (the paper's "
+                "(t_x + t_y + t_z) / m_E) or 'axial' (eq. 12's d_E)",
+            )
         self.machine = machine
         self.f1 = f1
         self.positions = dict(positions)
@@ -146,16 +150,20 @@ class PaperFormulation:
         out = []
         for i in range(self.n_units):
             params = self.parameters[6 * i : 6 * i + 6]
-            out.append({
-                "name": params[0].unit,
-                "components": {p.name.rsplit(".", 1)[1]: float(x[6 * i + c])
-                               for c, p in enumerate(params)},
-                "component_units": {c: ("mm" if k < 3 else "rad")
-                                    for k, c in enumerate(COMPONENTS)},
-                "value": float(e[i]),
-                "value_unit": "mm",
-                "value_meaning": "e: translation along the unit's own error-screw axis (eq. 12)",
-            })
+            out.append(
+                {
+                    "name": params[0].unit,
+                    "components": {
+                        p.name.rsplit(".", 1)[1]: float(x[6 * i + c]) for c, p in enumerate(params)
+                    },
+                    "component_units": {
+                        c: ("mm" if k < 3 else "rad") for k, c in enumerate(COMPONENTS)
+                    },
+                    "value": float(e[i]),
+                    "value_unit": "mm",
+                    "value_meaning": "e: translation along the unit's own error-screw axis",
+                }
+            )
         return out
 
     def design_vector(self, values: dict[str, tuple[float, ...]]) -> np.ndarray:
@@ -208,9 +216,11 @@ def _six_per_unit(machine: Machine) -> tuple[ErrorParameter, ...]:
             parameter = by_name.get(f"{unit.name}.{component}")
             if parameter is None:
                 raise UrdfStructureError(
-                    str(machine.path), f"unit {unit.name!r} has no parameter "
+                    str(machine.path),
+                    f"unit {unit.name!r} has no parameter "
                     f"'{unit.name}.{component}': the paper formulation needs the six "
-                    "components dx dy dz da db dg of every unit", unit.name,
+                    "components dx dy dz da db dg of every unit",
+                    unit.name,
                 )
             out.append(parameter)
     return tuple(out)

@@ -35,9 +35,7 @@ def plot_front(result: MappingResult, path: str | os.PathLike) -> Path:
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError as exc:  # pragma: no cover - matplotlib is a dependency
-        raise ImportError(
-            "plotting the front needs matplotlib: pip install matplotlib"
-        ) from exc
+        raise ImportError("plotting the front needs matplotlib: pip install matplotlib") from exc
 
     if result.formulation == "paper":
         x_index, y_index, scale, x_label = 0, 1, 1.0, "f1 (mm, the paper's units)"
@@ -47,17 +45,42 @@ def plot_front(result: MappingResult, path: str | os.PathLike) -> Path:
     figure, axes = plt.subplots(figsize=(6.4, 4.4), dpi=120)
     if result.reference_front is not None:
         R = result.reference_front[result.reference_front[:, x_index].argsort()]
-        axes.plot(R[:, x_index] * scale, R[:, y_index], "-", color="0.3", lw=1.2,
-                  label="exact reference front (scipy)")
-    axes.plot(F[:, x_index] * scale, F[:, y_index], "o", ms=3.5, color="tab:blue",
-              label=f"NSGA-II front ({len(F)} designs, {result.evaluations} evaluations)")
+        axes.plot(
+            R[:, x_index] * scale,
+            R[:, y_index],
+            "-",
+            color="0.3",
+            lw=1.2,
+            label="exact reference front (scipy)",
+        )
+    axes.plot(
+        F[:, x_index] * scale,
+        F[:, y_index],
+        "o",
+        ms=3.5,
+        color="tab:blue",
+        label=f"NSGA-II front ({len(F)} designs, {result.evaluations} evaluations)",
+    )
     s = result.pareto_front[result.selected_index]
-    axes.plot(s[x_index] * scale, s[y_index], "*", ms=13, color="tab:red",
-              label=f"selected ({result.selection})")
+    axes.plot(
+        s[x_index] * scale,
+        s[y_index],
+        "*",
+        ms=13,
+        color="tab:red",
+        label=f"selected ({result.selection})",
+    )
     if result.paper_design is not None:
         p = [result.paper_design.objectives[n] for n in result.objective_names]
-        axes.plot(p[x_index] * scale, p[y_index], "D", ms=7, mfc="none", color="tab:green",
-                  label="the paper's design")
+        axes.plot(
+            p[x_index] * scale,
+            p[y_index],
+            "D",
+            ms=7,
+            mfc="none",
+            color="tab:green",
+            label="the paper's design",
+        )
     axes.set_xlabel(x_label)
     axes.set_ylabel("cost")
     title = f"Accuracy mapping, {result.formulation} formulation"

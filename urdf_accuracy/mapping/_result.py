@@ -59,7 +59,9 @@ class MappingDesign:
     def to_dict(self) -> dict[str, object]:
         """JSON-ready; ``units`` only where there is a table."""
         out: dict[str, object] = {
-            "objectives": self.objectives, "variables": self.variables, "measures": self.measures
+            "objectives": self.objectives,
+            "variables": self.variables,
+            "measures": self.measures,
         }
         if self.units:
             out["units"] = [u.to_dict() for u in self.units]
@@ -127,10 +129,12 @@ class MappingResult:
     def design(self, i: int) -> MappingDesign:
         """Row i of the Pareto set as a design (with the unit table for the selected one)."""
         return MappingDesign(
-            objectives={n: float(v) for n, v in zip(self.objective_names, self.pareto_front[i],
-                                                    strict=True)},
-            variables={n: float(v) for n, v in zip(self.parameter_names, self.pareto_set[i],
-                                                   strict=True)},
+            objectives={
+                n: float(v) for n, v in zip(self.objective_names, self.pareto_front[i], strict=True)
+            },
+            variables={
+                n: float(v) for n, v in zip(self.parameter_names, self.pareto_set[i], strict=True)
+            },
             measures={n: float(v[i]) for n, v in self.measures.items()},
             units=self.selected_units if i == self.selected_index else (),
         )
@@ -153,9 +157,7 @@ class MappingResult:
             "objective_units": self.objective_units,
             "variable_units": dict(zip(self.parameter_names, self.variable_units, strict=True)),
             "measure_units": self.measure_units,
-            "front": [
-                {k: v for k, v in d.to_dict().items() if k != "units"} for d in self.front
-            ],
+            "front": [{k: v for k, v in d.to_dict().items() if k != "units"} for d in self.front],
             "selected": {**self.selected.to_dict(), "selection": self.selection},
             "evaluations": self.evaluations,
             "wall_time": self.wall_time,
@@ -164,10 +166,12 @@ class MappingResult:
             out["poses"] = self.poses
             out["reference"] = [
                 {
-                    "objectives": {n: float(v) for n, v in zip(self.objective_names, row,
-                                                               strict=True)},
-                    "variables": {n: float(v) for n, v in zip(self.parameter_names, t,
-                                                              strict=True)},
+                    "objectives": {
+                        n: float(v) for n, v in zip(self.objective_names, row, strict=True)
+                    },
+                    "variables": {
+                        n: float(v) for n, v in zip(self.parameter_names, t, strict=True)
+                    },
                 }
                 for row, t in zip(self.reference_front, self.reference_set, strict=True)
             ]
@@ -191,8 +195,7 @@ class MappingResult:
             ["design", "selected"]
             + [f"{n} [{self.objective_units[n]}]" for n in self.objective_names]
             + [f"{n} [{self.measure_units[n]}]" for n in self.measures]
-            + [f"{n} [{u}]" for n, u in zip(self.parameter_names, self.variable_units,
-                                            strict=True)]
+            + [f"{n} [{u}]" for n, u in zip(self.parameter_names, self.variable_units, strict=True)]
         )
         writer.writerow(headers)
         for i in range(len(self.pareto_front)):

@@ -197,7 +197,8 @@ class ToleranceFormulation:
         limits = np.hstack([np.broadcast_to(lim, (pop, len(r))) for r, lim in blocks])
         load = T @ rows.T
         orders = (
-            np.argsort(rng.random((pop, n)), axis=1) if rng is not None
+            np.argsort(rng.random((pop, n)), axis=1)
+            if rng is not None
             else np.broadcast_to(np.arange(n), (pop, n))
         )
         everyone = np.arange(pop)
@@ -223,16 +224,18 @@ class ToleranceFormulation:
             index = [p.index for p in self.parameters if p.unit == unit.name]
             own = np.zeros_like(t)
             own[index] = t[index]
-            out.append({
-                "name": unit.name,
-                "components": {_component(self.parameters[k]): float(t[k]) for k in index},
-                "component_units": {
-                    _component(self.parameters[k]): self.variable_units[k] for k in index
-                },
-                "value": float(self.accuracy(own)),
-                "value_unit": "m",
-                "value_meaning": "the unit's own worst-case share of the tool position error",
-            })
+            out.append(
+                {
+                    "name": unit.name,
+                    "components": {_component(self.parameters[k]): float(t[k]) for k in index},
+                    "component_units": {
+                        _component(self.parameters[k]): self.variable_units[k] for k in index
+                    },
+                    "value": float(self.accuracy(own)),
+                    "value_unit": "m",
+                    "value_meaning": "the unit's own worst-case share of the tool position error",
+                }
+            )
         return out
 
     def settings(self) -> dict[str, object]:
@@ -260,7 +263,6 @@ class ToleranceFormulation:
             if best > self.orientation_target:
                 raise InfeasibleTarget("orientation accuracy", self.orientation_target, best, "rad")
 
-
     def _tightened_upper(self) -> np.ndarray:
         """Upper bounds no feasible design exceeds (from each constraint row alone).
 
@@ -283,7 +285,7 @@ class ToleranceFormulation:
 def _component(parameter: ErrorParameter) -> str:
     prefix = f"{parameter.unit}."
     name = parameter.name
-    return name[len(prefix):] if name.startswith(prefix) else name
+    return name[len(prefix) :] if name.startswith(prefix) else name
 
 
 def _distinct(rows: np.ndarray) -> np.ndarray:

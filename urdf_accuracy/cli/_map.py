@@ -1,0 +1,285 @@
+"""``urdf-accuracy map``: accuracy mapping with NSGA-II (paper or tolerance formulation)."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .. import MappingResult, map_accuracy, read_mapping_config
+from ..exceptions import MappingConfigError
+from ._common import add_machine_arguments, machine_from_args, pose_from_args, print_json, table
+
+UM, URAD = 1e-6, 1e-6
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the subcommand."""
+    parser = subparsers.add_parser(
+        "map",
+        help="map an accuracy target onto the units' accuracies (NSGA-II)",
+        description="Find the Pareto front of cost against accuracy with NSGA-II, select a "
+        "design (the knee, or the cheapest) and give the accuracy every meta-action unit must "
+        "have. Formulation 'tolerance' (default): tolerances |eps_k| <= t_k, worst case over "
+        "the tolerance box and workspace poses, checked against the exact convex optimum. "
+        "Formulation 'paper': Zhou et al. 2020 as written, in mm and rad.",
+    )
+    add_machine_arguments(parser)
+    parser.add_argument(
+        "--formulation",
+        choices=("paper", "tolerance"),
+        default="tolerance",
+        help="default: tolerance",
+    )
+    parser.add_argument(
+        "--target",
+        metavar="LENGTH",
+        help="tolerance: worst-case position accuracy of the tool (default 20um); paper: dE, "
+        "whose value in mm bounds m_E in rad as in the paper (default 0.005mm)",
+    )
+    parser.add_argument(
+        "--orientation-target",
+        metavar="ANGLE",
+        help="tolerance: bound of the worst-case orientation error (e.g. 50urad)",
+    )
+    parser.add_argument(
+        "--length-bounds",
+        metavar="LOW,HIGH",
+        help="bounds of the translation variables (tolerance default 1um,50um; paper 0mm,0.005mm)",
+    )
+    parser.add_argument(
+        "--angle-bounds",
+        metavar="LOW,HIGH",
+        help="bounds of the rotation variables (tolerance default "
+        "1urad,100urad; paper 0rad,0.005rad)",
+    )
+    parser.add_argument(
+        "--config",
+        metavar="FILE",
+        help="TOML or JSON with [cost] (a, b per kind, unit or parameter) and "
+        "[bounds] tables; see docs/mapping.md",
+    )
+    parser.add_argument(
+        "--poses",
+        metavar="N",
+        type=int,
+        default=100,
+        help="tolerance: random workspace poses besides the corners (default 100)",
+    )
+    parser.add_argument(
+        "--no-corners",
+        action="store_true",
+        help="tolerance: leave out the corners of the joint limits",
+    )
+    parser.add_argument(
+        "--q",
+        metavar="JOINT=VALUE",
+        action="append",
+        default=[],
+        help="paper: the pose (default home); repeatable",
+    )
+    parser.add_argument(
+        "--f1",
+        choices=("paper", "axial"),
+        default="paper",
+        help="paper: f1 as written ((t_x+t_y+t_z)/m_E) or eq. (12)'s d_E",
+    )
+    parser.add_argument(
+        "--pop", metavar="N", type=int, help="population (default: paper 16, tolerance 300)"
+    )
+    parser.add_argument(
+        "--gen", metavar="N", type=int, help="generations (default: paper 30, tolerance 100)"
+    )
+    parser.add_argument("--seed", metavar="N", type=int, default=0, help="random seed (0)")
+    parser.add_argument(
+        "--sampling",
+        choices=("feasible", "random"),
+        default="feasible",
+        help="initial population: inside the feasible region (default) or uniform",
+    )
+    parser.add_argument(
+        "--select",
+        choices=("knee", "cheapest"),
+        default="knee",
+        help="the design to report: the knee of the front (default) or the "
+        "cheapest one meeting the target",
+    )
+    parser.add_argument(
+        "--out", metavar="FILE", help="write the result: FILE.json or the front as FILE.csv"
+    )
+    parser.add_argument("--plot", metavar="FILE", help="plot the front to FILE.png")
+    parser.add_argument("--json", action="store_true", help="print the result as JSON")
+    parser.add_argument("--quiet", action="store_true", help="no progress display")
+    parser.set_defaults(func=run)
+
+
+def _pair(text: str | None, option: str) -> tuple[str, str] | None:
+    if text is None:
+        return None
+    parts = [p.strip() for p in text.split(",")]
+    if len(parts) != 2 or not all(parts):
+        raise MappingConfigError(option, text, "write LOW,HIGH with units, e.g. 1um,50um")
+    return parts[0], parts[1]
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the subcommand."""
+    inputs = [Path(args.urdf)]
+    config: dict[str, object] = {}
+    if args.config:
+        config = read_mapping_config(args.config)
+        inputs.append(Path(args.config))
+    for option, name in (("--out", args.out), ("--plot", args.plot)):
+        if name and any(Path(name).resolve() == p.resolve() for p in inputs):
+            raise MappingConfigError(
+                option,
+                name,
+                "is one of the input files; give another file name (inputs are never overwritten)",
+            )
+    if args.out and Path(args.out).suffix.lower() not in (".json", ".csv"):
+        raise MappingConfigError("--out", args.out, "give a file ending in .json or .csv")
+    if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg", ".pdf"):
+        raise MappingConfigError("--plot", args.plot, "give a file ending in .png, .svg or .pdf")
+    bounds = dict(config.get("bounds") or {})  # type: ignore[arg-type]
+    for kind, text in (("length", args.length_bounds), ("angle", args.angle_bounds)):
+        pair = _pair(text, f"--{kind}-bounds")
+        if pair is not None:
+            bounds[kind] = pair
+    machine = machine_from_args(args)
+    result = map_accuracy(
+        machine,
+        args.formulation,
+        target=args.target,
+        orientation_target=args.orientation_target,
+        bounds=bounds or None,
+        cost=config.get("cost"),  # type: ignore[arg-type]
+        poses=args.poses,
+        corners=not args.no_corners,
+        positions=pose_from_args(args.q) if args.q else None,
+        f1=args.f1,
+        pop=args.pop,
+        gen=args.gen,
+        seed=args.seed,
+        sampling=args.sampling,
+        select=args.select,
+        progress=None if not args.quiet else False,
+        source=args.config,
+    )
+    if args.out:
+        result.write(args.out)
+    if args.plot:
+        result.plot(args.plot)
+    if args.json:
+        print_json(result.to_dict())
+    else:
+        print(report(result))
+        for option, name in (("result", args.out), ("plot", args.plot)):
+            if name:
+                print(f"{option} written to {name}")
+    return 0
+
+
+def report(result: MappingResult) -> str:
+    """The readable report, every figure with its unit."""
+    s = result.settings
+    paper = result.formulation == "paper"
+    lines = [
+        f"Accuracy mapping of {s['machine']} ({result.formulation} formulation), tool "
+        f"{s['tool']!r} relative to workpiece {s['workpiece']!r}",
+        f"NSGA-II: population {s['pop']}, {s['gen']} generations, seed {s['seed']}, SBX "
+        f"{s['crossover_prob']}/eta {s['crossover_eta']:g}, PM {s['mutation_prob']}/eta "
+        f"{s['mutation_eta']:g}, {s['sampling']} sampling: {result.evaluations} evaluations, "
+        f"{len(result.pareto_front)} designs on the front, {result.wall_time:.2f} s",
+    ]
+    sel = result.selected
+    if paper:
+        lines.append(
+            f"Target: m_E <= {s['target']:g} (the paper's dE in mm against m_E in rad); "
+            f"f1 = {'(t_x + t_y + t_z) / m_E' if s['f1'] == 'paper' else 'd_E, eq. (12)'}"
+        )
+        rows = [
+            [
+                "selected (" + result.selection + ")",
+                f"{sel.objectives['f1']:.5f}",
+                f"{sel.objectives['cost']:.5f}",
+                f"{sel.measures['m_E']:.5f}",
+            ]
+        ]
+        if result.paper_design is not None:
+            p = result.paper_design
+            rows.append(
+                [
+                    "the paper's design (Table 1)",
+                    f"{p.objectives['f1']:.5f}",
+                    f"{p.objectives['cost']:.5f}",
+                    f"{p.measures['m_E']:.5f}",
+                ]
+            )
+            dominating = [
+                d
+                for d in result.front
+                if d.objectives["f1"] <= p.objectives["f1"]
+                and d.objectives["cost"] <= p.objectives["cost"]
+                and (
+                    d.objectives["f1"] < p.objectives["f1"]
+                    or d.objectives["cost"] < p.objectives["cost"]
+                )
+            ]
+        lines += ["", table(["design", "f1 (mm)", "cost", "m_E (rad)"], rows)]
+        if result.paper_design is not None:
+            lines.append(
+                f"{len(dominating)} of the {len(result.front)} designs on the front "
+                "dominate the paper's design."
+            )
+    else:
+        target = s["target"]
+        orientation = s["orientation_target"]
+        lines.append(
+            f"Target: worst-case tool position error <= {target / UM:.4g} um over "
+            f"{s['n_poses']} poses"
+            + (f", orientation <= {orientation / URAD:.4g} urad" if orientation is not None else "")
+        )
+        exact = result.reference_cost(sel.objectives["accuracy"])
+        rows = [
+            [
+                f"selected ({result.selection})",
+                f"{sel.objectives['cost']:.5f}",
+                f"{sel.objectives['accuracy'] / UM:.4f}",
+                f"{sel.measures['orientation'] / URAD:.4f}",
+            ]
+        ]
+        lines += [
+            "",
+            table(["design", "cost", "accuracy (um)", "orientation (urad)"], rows),
+            f"Exact optimum at that accuracy (scipy): cost {exact:.5f}. Hypervolume of the "
+            f"NSGA-II front / exact front: {result.hypervolume_ratio:.4f}",
+        ]
+    lines += ["", "Accuracy of every unit (the selected design):", unit_table(result)]
+    return "\n".join(lines)
+
+
+def unit_table(result: MappingResult) -> str:
+    """Components as rows, units as columns, like the paper's Table 1."""
+    units = result.selected.units
+    paper = result.formulation == "paper"
+    components: list[str] = []
+    for u in units:
+        components += [c for c in u.components if c not in components]
+    rows = []
+    for c in components:
+        unit_of = next(u.component_units[c] for u in units if c in u.components)
+        if paper:
+            label, scale, digits = f"{c} ({unit_of})", 1.0, ".5f"
+        else:
+            label = f"{c} ({'um' if unit_of == 'm' else 'urad'})"
+            scale, digits = 1e-6, ".4g"
+        rows.append(
+            [label]
+            + [format(u.components[c] / scale, digits) if c in u.components else "-" for u in units]
+        )
+    if paper:
+        rows.append(["e (mm)"] + [f"{u.value:.5f}" for u in units])
+        note = "e: translation along the unit's own error-screw axis (eq. 12)"
+    else:
+        rows.append(["share (um)"] + [f"{u.value / UM:.4g}" for u in units])
+        note = "share: the unit's own worst-case part of the tool position error"
+    return table(["component"] + [u.name for u in units], rows) + "\n" + note
