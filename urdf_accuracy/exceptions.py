@@ -209,7 +209,17 @@ class InfeasibleTarget(UrdfAccuracyError):  # noqa: N818 - named like the core e
         self.best = float(best)
         self.unit = unit
         super().__init__(
-            f"no allocation within the bounds meets the {quantity} target {target:.6g} {unit}: "
-            f"the best reachable, at the tightest bounds, is {best:.6g} {unit}. "
-            + (hint or "Loosen the target or tighten the lower bounds.")
+            f"no allocation within the bounds meets the {quantity} target "
+            f"{_amount(self.target, unit)}: the best reachable, at the tightest bounds, is "
+            f"{_amount(self.best, unit)}. "
+            + (hint or "Loosen the target, or lower the lower bounds (allow tighter tolerances).")
         )
+
+
+def _amount(value: float, unit: str) -> str:
+    if unit in ("m", "rad"):
+        from ._units import format_quantity
+
+        kind = "length" if unit == "m" else "angle"
+        return f"{format_quantity(value, kind, 6)} ({value:.6g} {unit})"
+    return f"{value:.6g} {unit}".rstrip()

@@ -232,7 +232,7 @@ def run_nsga(
     evaluations = int(result.algorithm.evaluator.n_eval)
     opt = result.opt
     feasible = (
-        opt.get("feasible").reshape(-1) if opt is not None and len(opt) else np.zeros(0, bool)
+        (opt.get("CV").reshape(-1) <= 0.0) if opt is not None and len(opt) else np.zeros(0, bool)
     )
     if not feasible.any():
         n = problem.n_var

@@ -13,6 +13,10 @@ error Jacobian J (rows v, w; converted to mm where they carry lengths):
   ``(v, w) = J eps`` (mm): the translation along the error screw's axis;
 * ``cost = sum_i a exp(-e_i / b)``, e_i unit i's own translation along its error-screw axis
   ``(v_i . w_i) / |w_i|`` (mm), a = 1.2, b = 1.6.
+
+The bounds include 0 (the paper's are open, ``0 < x_i < 0.005``): where a unit has no rotation
+(``w_i = 0``) its e_i, the paper's 0/0, is taken as 0 (the costliest value), and where the
+whole design has none (``m_E = 0``, so every product term is 0 too) f1 is taken as 0.
 """
 
 from __future__ import annotations
@@ -93,7 +97,8 @@ class PaperFormulation:
         best = float(self.orientation(self._anchor[None])[0])
         if best > self.target:
             raise InfeasibleTarget(
-                "m_E (paper formulation, rad against mm)", self.target, best, "(rad vs mm)"
+                "m_E (paper formulation: m_E in rad against dE in mm)", self.target, best, "",
+                "Loosen the target or lower the lower bounds of the angles.",
             )
 
     n_constraints = 1
