@@ -69,6 +69,11 @@ def solve_level(
         return float(e.sum()), -(e / b) * sp
 
     u = np.clip((start[k] - lo) / sp, 0.0, 1.0) if start is not None else np.zeros(k.sum())
+    # A row without room (the level is the accuracy of the tightest design) holds each of its
+    # tolerances at the lower bound.
+    pinned = (rows[limits <= 1e-12] > 0).any(axis=0)
+    u[pinned] = 0.0
+    box = [(0.0, 0.0) if p else (0.0, 1.0) for p in pinned]
     working = set(np.argsort(rows @ np.ones(k.sum()) - limits)[-3:].tolist())
     working |= set(np.argsort(rows @ u - limits)[-3:].tolist())
     for _ in range(100):
@@ -79,7 +84,7 @@ def solve_level(
             u,
             jac=True,
             method="SLSQP",
-            bounds=[(0.0, 1.0)] * int(k.sum()),
+            bounds=box,
             constraints=[
                 {"type": "ineq", "fun": lambda x, A=A, c=c: c - A @ x, "jac": lambda x, A=A: -A}
             ],
