@@ -83,9 +83,7 @@ def test_front_is_feasible_and_dominates_the_paper(pallet, seed):
         assert m_E <= 0.005 + 1e-15
         assert design.objectives["f1"] == pytest.approx(f1, rel=1e-9)
         assert design.objectives["cost"] == pytest.approx(f2, rel=1e-12)
-    assert any(
-        d.objectives["f1"] < f1_paper and d.objectives["cost"] < f2_paper for d in front
-    )
+    assert any(d.objectives["f1"] < f1_paper and d.objectives["cost"] < f2_paper for d in front)
 
 
 def test_axial_f1_is_eq12_of_the_first_order_twist(pallet):

@@ -62,7 +62,7 @@ def check_positive(value: object, setting: str, kind: str | None, source: str | 
     """A positive finite number: a bare number, or (for kind) a quantity with a unit."""
     try:
         number = (
-            parse_quantity(value, kind, setting)  # type: ignore[arg-type]
+            parse_quantity(value, kind)  # type: ignore[arg-type]
             if kind is not None
             else float(value)  # type: ignore[arg-type]
         )
@@ -112,7 +112,7 @@ def bounds_from_config(
                 source,
             )
         try:
-            low, high = (parse_quantity(v, kind, f"{kind} bounds") for v in pair)
+            low, high = (parse_quantity(v, kind) for v in pair)
         except QuantityError as exc:
             raise MappingConfigError(f"{kind} bounds", pair, str(exc), source) from None
         if low < 0.0:

@@ -97,7 +97,10 @@ class PaperFormulation:
         best = float(self.orientation(self._anchor[None])[0])
         if best > self.target:
             raise InfeasibleTarget(
-                "m_E (paper formulation: m_E in rad against dE in mm)", self.target, best, "",
+                "m_E (paper formulation: m_E in rad against dE in mm)",
+                self.target,
+                best,
+                "",
                 "Loosen the target or lower the lower bounds of the angles.",
             )
 
