@@ -182,3 +182,17 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
     bad.write_text("[weights]\n")
     assert main(["map", VMC, "--config", str(bad)]) == 2
     assert "unknown table(s) ['weights']" in capsys.readouterr().err
+
+
+def test_progress_goes_to_stderr(monkeypatch, capsys):
+    from urdf_accuracy.mapping import _nsga
+
+    monkeypatch.setattr(_nsga, "PROGRESS_DELAY", 0.0)
+    map_accuracy(PALLET, "paper", progress=True)
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    assert "\rNSGA-II: generation 30/30, 480 evaluations, " in captured.err
+    assert captured.err.endswith(" s\n")
+    assert "\rNSGA-II: generation 1/30" in captured.err
+    map_accuracy(PALLET, "paper", progress=False)
+    assert capsys.readouterr().err == ""

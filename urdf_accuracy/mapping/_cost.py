@@ -228,26 +228,20 @@ def read_mapping_config(path: str | os.PathLike) -> dict[str, object]:
         MappingConfigError: The file is missing, unreadable, or has other top-level keys.
     """
     path = Path(path)
+
+    def fail(message: str) -> MappingConfigError:
+        return MappingConfigError("configuration file", str(path), message, str(path))
+
     if not path.is_file():
-        raise MappingConfigError(
-            "configuration file",
-            str(path),
-            "no such file; give a TOML or JSON file with [cost] and/or [bounds] tables",
-        )
+        raise fail("no such file; give a TOML or JSON file with [cost] and/or [bounds] tables")
     text = path.read_text(encoding="utf-8")
     try:
         content = json.loads(text) if path.suffix.lower() == ".json" else tomllib.loads(text)
     except (ValueError, tomllib.TOMLDecodeError) as exc:
-        raise MappingConfigError(
-            "configuration file", str(path), f"cannot be read: {exc}"
-        ) from None
+        raise fail(f"cannot be read: {exc}") from None
     if not isinstance(content, dict):
-        raise MappingConfigError("configuration file", str(path), "must hold a table")
+        raise fail("must hold a table")
     unknown = set(content) - {"cost", "bounds"}
     if unknown:
-        raise MappingConfigError(
-            "configuration file",
-            str(path),
-            f"unknown table(s) {sorted(unknown)}; valid: 'cost', 'bounds'",
-        )
+        raise fail(f"unknown table(s) {sorted(unknown)}; valid: 'cost', 'bounds'")
     return content

@@ -148,12 +148,16 @@ class _FreeRepair(Repair):
         return U
 
 
+#: Seconds a run goes before its progress line appears.
+PROGRESS_DELAY = 2.0
+
+
 class _Progress(Callback):
     """One updating line on a terminal after the first seconds of a run."""
 
-    def __init__(self, total: int, stream: TextIO | None, delay: float = 2.0):
+    def __init__(self, total: int, stream: TextIO | None):
         super().__init__()
-        self.total, self.stream, self.delay = total, stream, delay
+        self.total, self.stream, self.delay = total, stream, PROGRESS_DELAY
         self.start = time.perf_counter()
         self.shown = False
 
@@ -161,8 +165,6 @@ class _Progress(Callback):
         if self.stream is None:
             return
         elapsed = time.perf_counter() - self.start
-        if elapsed < self.delay and algorithm.n_gen < self.total:
-            return
         if elapsed < self.delay and not self.shown:
             return
         self.shown = True
