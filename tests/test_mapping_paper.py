@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from urdf_accuracy import load_errors, load_machine, map_accuracy
+from urdf_accuracy import MappingConfigError, load_errors, load_machine, map_accuracy
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 
@@ -31,13 +31,11 @@ def paper_objectives(x: list[float]) -> tuple[float, float, float]:
     t_b = x[5] + x[11] + x[17] + x[23]
     t_g = x[6] + x[12] + x[18] + x[24]
     m_E = math.sqrt(t_a**2 + t_b**2 + t_g**2)
-    # 0/0 where a design has no rotation at all (the bounds include 0): taken as 0.
-    f1 = (t_x + t_y + t_z) / m_E if m_E > 0 else 0.0
+    f1 = (t_x + t_y + t_z) / m_E
     f2 = 0.0
     for j in (0, 6, 12, 18):
         v, w = x[j + 1 : j + 4], x[j + 4 : j + 7]
-        norm = math.sqrt(sum(b * b for b in w))
-        e = sum(a * b for a, b in zip(v, w, strict=True)) / norm if norm > 0 else 0.0
+        e = sum(a * b for a, b in zip(v, w, strict=True)) / math.sqrt(sum(b * b for b in w))
         f2 += 1.2 * math.exp(-e / 1.6)
     return f1, f2, m_E
 
@@ -79,6 +77,7 @@ def test_front_is_feasible_and_dominates_the_paper(pallet, seed):
     for design in front:
         x = [design.variables[name] for name in result.parameter_names]
         assert all(0.0 <= v <= 0.005 for v in x)
+        assert all(v >= 1e-9 for v in x[3::6] + x[4::6] + x[5::6])  # angles: open bound 0
         f1, f2, m_E = paper_objectives(x)
         assert m_E <= 0.005 + 1e-15
         assert design.objectives["f1"] == pytest.approx(f1, rel=1e-9)
@@ -88,19 +87,18 @@ def test_front_is_feasible_and_dominates_the_paper(pallet, seed):
 
 def test_axial_f1_is_eq12_of_the_first_order_twist(pallet):
     result = map_accuracy(pallet, "paper", f1="axial", gen=3)
-    checked = 0
     for design in result.front:
         x = np.array([design.variables[n] for n in result.parameter_names]).reshape(4, 6)
         v, w = x[:, :3].sum(0), x[:, 3:].sum(0)  # every frame at the origin: J = [I I I I]
         m_E = np.linalg.norm(w)
-        if m_E == 0:  # no rotation: no axis, f1 taken as 0
-            assert design.objectives["f1"] == 0.0
-            continue
-        checked += 1
         assert design.objectives["f1"] == pytest.approx(abs(v @ w) / m_E, rel=1e-9)
         assert design.measures["d_E"] == pytest.approx(v @ w / m_E, rel=1e-9)
         assert design.measures["m_E"] == pytest.approx(m_E, rel=1e-12)
-    assert checked >= 3
+
+
+def test_paper_angles_need_a_positive_lower_bound(pallet):
+    with pytest.raises(MappingConfigError, match=r"angle bounds.*positive lower bound"):
+        map_accuracy(pallet, "paper", bounds={"angle": (0, "0.005rad")})
 
 
 def test_cheapest_selection_and_same_seed_same_result(pallet):

@@ -50,7 +50,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--angle-bounds",
         metavar="LOW,HIGH",
         help="bounds of the rotation variables (tolerance default "
-        "1urad,100urad; paper 0rad,0.005rad)",
+        "1urad,100urad; paper 1e-9rad,0.005rad)",
     )
     parser.add_argument(
         "--config",
@@ -257,6 +257,13 @@ def report(result: MappingResult) -> str:
     return "\n".join(lines)
 
 
+def _number(value: float, digits: str) -> str:
+    """The paper's five decimals (as its Table 1), or three significant digits when smaller."""
+    if digits != "paper":
+        return format(value, digits)
+    return f"{value:.5f}" if value == 0 or abs(value) >= 1e-5 else f"{value:.2e}"
+
+
 def unit_table(result: MappingResult) -> str:
     """Components as rows, units as columns, like the paper's Table 1."""
     units = result.selected.units
@@ -268,13 +275,16 @@ def unit_table(result: MappingResult) -> str:
     for c in components:
         unit_of = next(u.component_units[c] for u in units if c in u.components)
         if paper:
-            label, scale, digits = f"{c} ({unit_of})", 1.0, ".5f"
+            label, scale, digits = f"{c} ({unit_of})", 1.0, "paper"
         else:
             label = f"{c} ({'um' if unit_of == 'm' else 'urad'})"
             scale, digits = 1e-6, ".4g"
         rows.append(
             [label]
-            + [format(u.components[c] / scale, digits) if c in u.components else "-" for u in units]
+            + [
+                _number(u.components[c] / scale, digits) if c in u.components else "-"
+                for u in units
+            ]
         )
     if paper:
         rows.append(["e (mm)"] + [f"{u.value:.5f}" for u in units])

@@ -15,7 +15,15 @@ from ..exceptions import MappingConfigError, QuantityError
 from ._cost import bounds_from_config, check_positive, cost_model_from_config
 from ._exact import exact_front
 from ._nsga import NsgaSettings, run_nsga
-from ._paper import MM, PAPER_A, PAPER_B, PAPER_TARGET_MM, PAPER_UPPER, PaperFormulation
+from ._paper import (
+    MM,
+    PAPER_A,
+    PAPER_ANGLE_LOWER,
+    PAPER_B,
+    PAPER_TARGET_MM,
+    PAPER_UPPER,
+    PaperFormulation,
+)
 from ._result import MappingDesign, MappingResult, UnitAccuracy, knee_index
 from ._tolerance import ToleranceFormulation, workspace_poses
 
@@ -68,7 +76,8 @@ def map_accuracy(
             None leaves it free.
         bounds: ``{"length": (lower, upper), "angle": (lower, upper)}``, SI numbers or strings
             with units. Defaults: tolerance (1 um, 50 um) and (1 urad, 100 urad); paper
-            (0, 0.005 mm) and (0, 0.005 rad).
+            (0, 0.005 mm) and (1e-9, 0.005 rad): the paper's bounds are open, ``0 < x_i``,
+            and its formulas divide by the angles.
         cost: Tolerance: ``{"length": {"a": .., "b": ..}, "angle": {...}, "<joint>":
             {"length": {...}, "angle": {...}}, "<joint>.<component>": {"a": .., "b": ..}}``,
             default a = 1, b = 10 um (lengths), 20 urad (angles). Paper: ``{"a": 1.2, "b":
@@ -272,7 +281,9 @@ def _length(value: object, name: str, source: str | None) -> float:
 def _paper(machine, target, bounds, cost, positions, f1, source) -> PaperFormulation:
     target_mm = PAPER_TARGET_MM if target is None else _length(target, "target", source) / MM
     limits = bounds_from_config(
-        bounds, {"length": (0.0, PAPER_UPPER * MM), "angle": (0.0, PAPER_UPPER)}, source
+        bounds,
+        {"length": (0.0, PAPER_UPPER * MM), "angle": (PAPER_ANGLE_LOWER, PAPER_UPPER)},
+        source,
     )
     a, b = PAPER_A, PAPER_B
     if cost:

@@ -14,9 +14,10 @@ error Jacobian J (rows v, w; converted to mm where they carry lengths):
 * ``cost = sum_i a exp(-e_i / b)``, e_i unit i's own translation along its error-screw axis
   ``(v_i . w_i) / |w_i|`` (mm), a = 1.2, b = 1.6.
 
-The bounds include 0 (the paper's are open, ``0 < x_i < 0.005``): where a unit has no rotation
-(``w_i = 0``) its e_i, the paper's 0/0, is taken as 0 (the costliest value), and where the
-whole design has none (``m_E = 0``, so every product term is 0 too) f1 is taken as 0.
+The paper's bounds are open, ``0 < x_i < 0.005``, and its e_i and f1 divide by the angles
+(0/0 where a unit, or the whole design, has no rotation, with limits that depend on the
+direction of approach). The angles' lower bound must therefore be positive; by default it is
+1e-9 rad, practically the paper's 0.
 """
 
 from __future__ import annotations
@@ -32,6 +33,8 @@ from ..exceptions import InfeasibleTarget, MappingConfigError, UrdfStructureErro
 MM = 1e-3
 #: The paper's settings (MODEL.md §6): cost a, b (mm), target dE (mm), bounds (mm or rad).
 PAPER_A, PAPER_B, PAPER_TARGET_MM, PAPER_UPPER = 1.2, 1.6, 0.005, 0.005
+#: Lower bound of the angles (rad): the paper's open bound 0 < x_i, practically 0.
+PAPER_ANGLE_LOWER = 1e-9
 
 #: The design the paper reports (its Table 1; MODEL.md §6), mm and rad, dx dy dz da db dg.
 PAPER_DESIGN = {
@@ -81,6 +84,15 @@ class PaperFormulation:
         self.positions = dict(positions)
         self.parameters = _six_per_unit(machine)
         self.lower, self.upper = np.asarray(lower, float), np.asarray(upper, float)
+        angles = np.array([p.kind == "angle" for p in self.parameters])
+        if np.any(self.lower[angles] <= 0.0):
+            raise MappingConfigError(
+                "angle bounds",
+                float(self.lower[angles].min()),
+                "the paper formulation "
+                "divides by the angles (its bounds are open, 0 < x_i): give a positive lower "
+                f"bound for the angles, e.g. '{PAPER_ANGLE_LOWER:g}rad'",
+            )
         self.target = float(target_mm)
         self.a, self.b = float(a), float(b_mm)
         self.variable_units = tuple("mm" if p.kind == "length" else "rad" for p in self.parameters)
