@@ -106,3 +106,9 @@ def test_cheapest_selection_and_same_seed_same_result(pallet):
     b = map_accuracy(pallet, "paper", seed=4, select="cheapest")
     assert np.array_equal(a.pareto_front, b.pareto_front)
     assert a.selected.objectives["cost"] == min(d.objectives["cost"] for d in a.front)
+
+
+def test_random_sampling_can_end_without_a_feasible_design(pallet):
+    # Plain uniform sampling: seed 3 never reaches m_E <= 0.005 in 30 generations.
+    with pytest.raises(MappingConfigError, match=r"sampling: NSGA-II ended 30 generations"):
+        map_accuracy(pallet, "paper", seed=3, sampling="random")

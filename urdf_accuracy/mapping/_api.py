@@ -165,10 +165,10 @@ def map_accuracy(
             machine, target, orientation_target, bounds, cost, poses, corners, seed, source
         )
     outcome = run_nsga(problem, settings, progress=progress)
-    if len(outcome.F) == 0:  # pragma: no cover - feasible sampling always holds the anchor
+    if len(outcome.F) == 0:  # only with sampling="random": feasible sampling holds the anchor
         raise MappingConfigError(
-            "search",
-            formulation,
+            "sampling",
+            sampling,
             f"NSGA-II ended {gen} generations without a feasible design;"
             " use sampling='feasible' or more generations",
         )
