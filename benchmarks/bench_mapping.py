@@ -13,6 +13,7 @@ Run: ``PYTHONPATH=. python benchmarks/bench_mapping.py`` from the repository roo
 
 from __future__ import annotations
 
+import os
 import platform
 import statistics
 import time
@@ -91,10 +92,16 @@ def main() -> None:
     for _ in range(repeats):
         fast = problem.evaluate(T)[0][:, 1]
     vectorised = (time.perf_counter() - start) / repeats
+    all_rows = np.abs(problem.position_jacobians).reshape(-1, len(params))
+    start = time.perf_counter()
+    for _ in range(repeats):
+        unpruned = (T @ all_rows.T).max(axis=1)
+    vectorised_all = (time.perf_counter() - start) / repeats
     start = time.perf_counter()
     slow = naive_accuracy(vmc, poses, T)
     naive = time.perf_counter() - start
     assert np.allclose(fast, slow, rtol=1e-12), "the two evaluations disagree"
+    assert np.allclose(unpruned, slow, rtol=1e-12), "the two evaluations disagree"
     print(
         f"3. 100 designs x {len(poses)} poses: vectorised {vectorised * 1e3:.3f} ms per "
         f"population (+ {setup * 1e3:.0f} ms once for the Jacobians), naive per-candidate "
@@ -102,6 +109,12 @@ def main() -> None:
         f"({naive / (vectorised + setup):.0f}x counting the one-time Jacobians); max "
         f"difference {np.abs(fast - slow).max():.1e} m"
     )
+    print(
+        f"   without pruning the {len(all_rows)} rows |Jp| to the {len(problem.position_rows)} "
+        f"that can be the maximum: vectorised {vectorised_all * 1e3:.3f} ms per population, "
+        f"ratio {naive / vectorised_all:.0f}x"
+    )
+    print(f"load average while measuring: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
 
 
 if __name__ == "__main__":
