@@ -1,6 +1,7 @@
 """The NSGA-II driver (pymoo): vectorised evaluation, sampling inside the feasible region.
 
-pymoo works on normalised variables ``u`` in [0, 1]^N, ``x = lower + u (upper - lower)``; a
+pymoo works on normalised variables ``u`` in [0, 1]^N, ``x = lower + u (search_upper - lower)``
+(``search_upper``: the upper bounds, tightened where the constraints allow no more); a
 formulation evaluates the whole population in one numpy call (its ``evaluate(X)`` with X of
 shape (pop, N)). The initial population is drawn uniformly in the box and every infeasible
 draw is pulled towards a feasible anchor design just far enough to be feasible, times a

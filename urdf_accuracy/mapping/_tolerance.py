@@ -68,15 +68,17 @@ def pose_jacobians(
     """Tool-point and orientation Jacobians at every pose.
 
     Returns:
-        ``(Jp, Jw)``, each shape (P, 3, N): first-order tool-point position error (m) and
-        orientation error (rad) in workpiece coordinates per unit error (SI).
+        ``(Jp, Jw)``, each shape (P, 3, N), columns in ``machine.parameters`` order:
+        first-order tool-point position error (m) and orientation error (rad) in workpiece
+        coordinates per unit error (SI).
     """
     n = len(machine.parameters)
+    columns = [p.index for p in machine.parameters]  # the parameters' order
     Jp = np.empty((len(poses), 3, n))
     Jw = np.empty((len(poses), 3, n))
     for i, pose in enumerate(poses):
         q = machine.configuration(pose)
-        J = error_jacobian(machine, q)
+        J = error_jacobian(machine, q)[:, columns]
         p = np.asarray(tool_placement(machine, q).translation)
         Jp[i] = tool_point_jacobian(J, p)
         Jw[i] = J[3:, :]
@@ -221,7 +223,7 @@ class ToleranceFormulation:
         """Per unit: its tolerances and its own worst-case share of the tool position error."""
         out = []
         for unit in self.machine.units:
-            index = [p.index for p in self.parameters if p.unit == unit.name]
+            index = [k for k, p in enumerate(self.parameters) if p.unit == unit.name]
             own = np.zeros_like(t)
             own[index] = t[index]
             out.append(
