@@ -36,7 +36,10 @@ class ExactFront:
 
 
 def solve_level(
-    formulation: ToleranceFormulation, level: float, start: np.ndarray | None = None
+    formulation: ToleranceFormulation,
+    level: float,
+    start: np.ndarray | None = None,
+    rows_hint: set[int] | None = None,
 ) -> np.ndarray:
     """The cheapest tolerances (shape (N,), SI) whose worst-case accuracy is at most level.
 
@@ -44,6 +47,9 @@ def solve_level(
         formulation: The problem (bounds, cost, rows, orientation target).
         level: The position accuracy level (m), at least the accuracy at the tightest bounds.
         start: A starting design (SI), e.g. the solution of a nearby level.
+        rows_hint: Rows to start the working set with (indices into the position rows, then
+            the orientation rows), e.g. those of a nearby level; updated in place with the
+            rows this solution needed.
     """
     f = formulation
     fixed = f.free | (f.upper <= f.lower)
@@ -76,6 +82,7 @@ def solve_level(
     box = [(0.0, 0.0) if p else (0.0, 1.0) for p in pinned]
     working = set(np.argsort(rows @ np.ones(k.sum()) - limits)[-3:].tolist())
     working |= set(np.argsort(rows @ u - limits)[-3:].tolist())
+    working |= rows_hint or set()
     for _ in range(100):
         index = np.array(sorted(working))
         A, c = rows[index], limits[index]
@@ -97,6 +104,9 @@ def solve_level(
             break
         worst = sorted(new, key=lambda i: -violation[i])[:20]
         working |= set(worst)
+    if rows_hint is not None:
+        rows_hint.clear()
+        rows_hint.update(int(i) for i in np.flatnonzero(rows @ u - limits > -1e-6))
     # SLSQP may end a hair outside: scale towards the tightest design (u = 0, feasible).
     load = rows @ u
     over = load > limits
@@ -125,11 +135,12 @@ def exact_front(formulation: ToleranceFormulation, n_levels: int = 60) -> ExactF
         levels = np.linspace(low, high, n_levels)
     designs = []
     start = tight
+    hint: set[int] = set()
     for level in levels:
         if feasible_loose and level >= float(f.accuracy(loose)):
             t = loose.copy()
         else:
-            t = solve_level(f, float(level), start)
+            t = solve_level(f, float(level), start, hint)
         designs.append(t)
         start = t
     designs = np.array(designs)
