@@ -12,6 +12,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..exceptions import MappingConfigError
+
 
 @dataclass(frozen=True)
 class UnitAccuracy:
@@ -208,16 +210,18 @@ class MappingResult:
         return buffer.getvalue()
 
     def write(self, path: str | os.PathLike) -> Path:
-        """Write the JSON (``.json``) or the CSV of the front (``.csv``) to a file."""
+        """Write the JSON (``.json``) or the CSV of the front (``.csv``) to a file.
+
+        Raises:
+            MappingConfigError: The file ends in neither.
+        """
         path = Path(path)
         suffix = path.suffix.lower()
-        text = self.to_json() + "\n" if suffix == ".json" else self.to_csv()
         if suffix not in (".json", ".csv"):
-            from ..exceptions import MappingConfigError
-
             raise MappingConfigError(
                 "output file", str(path), "give a file ending in .json or .csv"
             )
+        text = self.to_json() + "\n" if suffix == ".json" else self.to_csv()
         path.write_text(text, encoding="utf-8")
         return path
 
