@@ -112,3 +112,22 @@ def test_random_sampling_can_end_without_a_feasible_design(pallet):
     # Plain uniform sampling: seed 3 never reaches m_E <= 0.005 in 30 generations.
     with pytest.raises(MappingConfigError, match=r"sampling: NSGA-II ended 30 generations"):
         map_accuracy(pallet, "paper", seed=3, sampling="random")
+
+
+def test_m_E_on_a_machine_with_lever_arms_is_the_first_order_rotation():
+    from urdf_accuracy import error_jacobian
+
+    vmc = load_machine(ROBOTS / "vmc_3axis.urdf")
+    pose = {"X": "100mm", "Y": "-50mm", "Z": "200mm"}
+    result = map_accuracy(vmc, "paper", positions=pose, gen=3)
+    J = error_jacobian(vmc, vmc.configuration(pose))
+    for design in result.front:
+        x = np.array([design.variables[n] for n in result.parameter_names])
+        si = np.where(np.arange(18) % 6 < 3, x * 1e-3, x)  # mm -> m
+        twist = J @ si
+        assert design.measures["m_E"] == pytest.approx(np.linalg.norm(twist[3:]), rel=1e-12)
+        v_mm = twist[:3] * 1e3
+        d_E = v_mm @ twist[3:] / np.linalg.norm(twist[3:])
+        assert design.measures["d_E"] == pytest.approx(d_E, rel=1e-9)
+        assert design.measures["m_E"] <= 0.005
+    assert result.settings["positions"] == {"X": 0.1, "Y": -0.05, "Z": 0.2}

@@ -34,6 +34,15 @@ class ExactFront:
     designs: np.ndarray
     objectives: np.ndarray
 
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, ExactFront):
+            return NotImplemented
+        return all(
+            np.array_equal(getattr(self, f), getattr(other, f)) for f in self.__dataclass_fields__
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
 
 def solve_level(
     formulation: ToleranceFormulation,

@@ -92,6 +92,15 @@ class NsgaOutcome:
     evaluations: int
     generations: int
 
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, NsgaOutcome):
+            return NotImplemented
+        return all(
+            np.array_equal(getattr(self, f), getattr(other, f)) for f in self.__dataclass_fields__
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
 
 class _Problem(Problem):
     def __init__(self, formulation: Formulation):
