@@ -6,10 +6,24 @@ workpiece frame. Its twist ``log6(D) = (v, w)`` is ordered linear (m) then angul
 To first order ``log6(D) = J(q) eps``, with eps the machine's error vector (shape (6n,),
 see :mod:`urdf_accuracy._parameters`) and J the 6 x 6n error Jacobian.
 
-Unit j's error acts after its motion: ``oMj_actual = oMj * exp6(eps_j)``. On the tool chain
-it moves the tool by ``exp6(Ad(wMj) eps_j)`` in workpiece coordinates, on the workpiece
-chain it moves the workpiece, i.e. the tool by ``exp6(-Ad(wMj) eps_j)`` to first order; on
-both it moves neither relative to the other. Hence ``J = [s_j Ad(wMj)]``, ``s_j`` in {1, -1, 0}.
+Unit j's error motion acts after its motion: ``oMj_actual = oMj * exp6(eps_j)``. On the
+tool chain it moves the tool by ``exp6(Ad(wMj) eps_j)`` in workpiece coordinates, on the
+workpiece chain it moves the workpiece, i.e. the tool by ``exp6(-Ad(wMj) eps_j)`` to first
+order; on both it moves neither relative to the other. Hence ``J = [s_j Ad(wMj)]``, ``s_j``
+in {1, -1, 0}.
+
+The other groups of parameters (:class:`urdf_accuracy.ErrorParameter` ``.group``) have the
+same form, ``s Ad(wMf) e_c`` times a scalar, with f the frame the error is expressed in:
+
+* ``"location"``: f is the unit's frame before its motion, ``oM_parent * M_j`` (the exact
+  model is ``M_j exp6(delta_j) X_j(q)``);
+* ``"polynomial"``: f is the unit's frame after its motion and the scalar is ``u_j(q)**k``,
+  the normalised position to the coefficient's degree;
+* ``"assembly"``: f is the fixed joint's frame (child link frame), s the fixed joint's chain.
+
+Measured error tables (:attr:`Machine.tables`) are data: the exact model adds their
+interpolated values to the units' error motions at every pose, and
+:func:`measured_error_twist` gives their first-order twist.
 """
 
 from __future__ import annotations
@@ -19,9 +33,12 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 import pinocchio as pin
 
+from ._assembly import apply_assembly_errors
 from ._machine import Machine
+from ._motions import normalized_position, unit_position
 
 _SIGN = {"tool": 1.0, "workpiece": -1.0, "common": 0.0, "none": 0.0}
+_COMPONENT = {"dx": 0, "dy": 1, "dz": 2, "da": 3, "db": 4, "dg": 5}
 
 
 def _q(machine: Machine, q: np.ndarray | Mapping[str, object] | None) -> np.ndarray:
@@ -51,33 +68,106 @@ def tool_placement(
 def perturbed_tool_placement(
     machine: Machine, errors: np.ndarray, q: np.ndarray | Mapping[str, object] | None = None
 ) -> pin.SE3:
-    """Exact placement of the tool in the workpiece frame with the units' errors applied.
+    """Exact placement of the tool in the workpiece frame with the errors applied.
 
-    Each unit's joint placement in a copy of the Pinocchio model is replaced by
-    ``M_j X_j(q) exp6(eps_j) X_j(q)^-1``, which at q equals ``M_j X_j(q) exp6(eps_j)`` after
-    the motion ``X_j(q)``; the machine's own model is left as it is.
+    In a copy of the Pinocchio model, each unit's joint placement becomes
+    ``M_j exp6(delta_j) X_j(q) exp6(eps_j(q)) X_j(q)^-1``, which at q places the unit at
+    ``M_j exp6(delta_j) X_j(q) exp6(eps_j(q))``: delta_j its location errors (before the
+    motion), eps_j(q) its error motion after it (the constant parameters, plus the
+    polynomial terms and the measured table at the unit's position). Assembly errors perturb
+    the fixed joints' placements (see :mod:`urdf_accuracy._assembly`). The machine's own
+    model is left as it is.
 
     Args:
         machine: The machine.
-        errors: Error vector, shape (6n,), SI.
+        errors: Error vector, shape (len(machine.parameters),), SI.
         q: As in :func:`tool_placement`.
+
+    Raises:
+        TableRangeError: A unit with a measured table is outside its measured range.
     """
     q = _q(machine, q)
-    eps = np.asarray(errors, dtype=float).reshape(machine.n_units, 6)
+    eps = np.asarray(errors, dtype=float).reshape(-1)
+    if eps.shape != (len(machine.parameters),):
+        raise ValueError(
+            f"an error vector has shape ({len(machine.parameters)},), got {eps.shape}"
+        )
     model = machine.model
     nominal = machine._data
     pin.forwardKinematics(model, nominal, q)
+    after, before, assembly = _error_motions(machine, eps, q, nominal)
     perturbed = pin.Model(model)
-    for unit, e in zip(machine.units, eps, strict=True):
-        if not np.any(e):
+    apply_assembly_errors(perturbed, model, machine.assembly_joints, assembly)
+    for unit in machine.units:
+        e, d = after[unit.index], before[unit.index]
+        if not np.any(e) and not np.any(d):
             continue
         j = unit.joint_id
-        placement = model.jointPlacements[j]
-        motion = placement.actInv(nominal.liMi[j])  # X_j(q)
-        perturbed.jointPlacements[j] = placement * motion * pin.exp6(e) * motion.inverse()
+        placement = perturbed.jointPlacements[j]
+        motion = model.jointPlacements[j].actInv(nominal.liMi[j])  # X_j(q)
+        perturbed.jointPlacements[j] = (
+            placement * pin.exp6(d) * motion * pin.exp6(e) * motion.inverse()
+        )
     data = perturbed.createData()
     pin.framesForwardKinematics(perturbed, data, q)
     return data.oMf[machine.workpiece_frame_id].actInv(data.oMf[machine.tool_frame_id])
+
+
+def _error_motions(
+    machine: Machine, eps: np.ndarray, q: np.ndarray, data: pin.Data
+) -> tuple[np.ndarray, np.ndarray, dict[str, np.ndarray]]:
+    """Per unit: error motion after (n, 6) and location error before (n, 6); assembly errors.
+
+    ``data`` holds the nominal forward kinematics at q.
+    """
+    n = machine.n_units
+    after = eps[: 6 * n].reshape(n, 6).copy()
+    before = np.zeros((n, 6))
+    assembly: dict[str, np.ndarray] = {}
+    positions: dict[str, float] = {}
+    for p in machine.parameters[6 * n :]:
+        value = eps[p.index]
+        c = _COMPONENT[p.component]
+        if p.group == "assembly":
+            assembly.setdefault(p.unit, np.zeros(6))[c] = value
+            continue
+        unit = machine.unit(p.unit)
+        if p.group == "location":
+            before[unit.index, c] = value
+        elif value:  # polynomial
+            if unit.name not in positions:
+                positions[unit.name] = unit_position(machine.model, data, unit, q)
+            after[unit.index, c] += value * normalized_position(unit, positions[unit.name]) ** p.degree
+    for name, table in machine.tables.items():
+        unit = machine.unit(name)
+        after[unit.index] += table.at(unit_position(machine.model, data, unit, q))
+    return after, before, assembly
+
+
+def measured_error_twist(
+    machine: Machine, q: np.ndarray | Mapping[str, object] | None = None
+) -> np.ndarray:
+    """First-order twist of the measured error tables at a pose (zero without tables).
+
+    Returns:
+        ``(v, w)`` (m, rad) in workpiece coordinates, shape (6,):
+        ``sum_j s_j Ad(wMj) t_j(s_j(q))``, t_j the unit's interpolated table.
+
+    Raises:
+        TableRangeError: A unit is outside its table's measured range.
+    """
+    q = _q(machine, q)
+    model, data = machine.model, machine._data
+    pin.framesForwardKinematics(model, data, q)
+    workpiece = data.oMf[machine.workpiece_frame_id]
+    twist = np.zeros(6)
+    for name, table in machine.tables.items():
+        unit = machine.unit(name)
+        sign = _SIGN[unit.chain]
+        values = table.at(unit_position(model, data, unit, q))
+        if sign:
+            twist += sign * workpiece.actInv(data.oMi[unit.joint_id]).action @ values
+    return twist
 
 
 def error_twist(
@@ -99,27 +189,60 @@ def error_jacobian(
 ) -> np.ndarray:
     """The error Jacobian J(q): ``log6(D) = J eps`` to first order.
 
-    Computed analytically from the adjoints of the unit frames in the workpiece frame.
+    Computed analytically from the adjoints of the parameters' frames in the workpiece frame
+    (see the module docstring for each group). With measured tables, ``log6(D)`` is
+    ``J eps + measured_error_twist(q)`` to first order.
 
     Returns:
-        Shape (6, 6n): rows ``(v, w)`` in workpiece coordinates (m, rad), columns the error
-        parameters in vector order.
+        Shape (6, len(machine.parameters)): rows ``(v, w)`` in workpiece coordinates (m, rad),
+        columns the error parameters in vector order.
     """
+    q = _q(machine, q)
     model, data = machine.model, machine._data
-    pin.framesForwardKinematics(model, data, _q(machine, q))
+    pin.framesForwardKinematics(model, data, q)
     workpiece = data.oMf[machine.workpiece_frame_id]
-    J = np.zeros((6, 6 * machine.n_units))
+    n = machine.n_units
+    J = np.zeros((6, len(machine.parameters)))
+    adjoints: dict[str, np.ndarray] = {}
     for unit in machine.units:
         sign = _SIGN[unit.chain]
         if sign:
-            J[:, 6 * unit.index : 6 * unit.index + 6] = sign * workpiece.actInv(
-                data.oMi[unit.joint_id]
-            ).action
+            adjoints[unit.name] = sign * workpiece.actInv(data.oMi[unit.joint_id]).action
+            J[:, 6 * unit.index : 6 * unit.index + 6] = adjoints[unit.name]
+    if len(machine.parameters) == 6 * n:
+        return J
+    before: dict[str, np.ndarray] = {}
+    normalized: dict[str, float] = {}
+    assembly = {a.name: a for a in machine.assembly_joints}
+    for p in machine.parameters[6 * n :]:
+        c = _COMPONENT[p.component]
+        if p.group == "assembly":
+            joint = assembly[p.unit]
+            if joint.sign:
+                J[:, p.index] = joint.sign * workpiece.actInv(data.oMf[joint.frame_id]).action[:, c]
+            continue
+        unit = machine.unit(p.unit)
+        if unit.name not in adjoints:
+            continue
+        if p.group == "location":
+            if unit.name not in before:
+                pre = data.oMi[model.parents[unit.joint_id]] * model.jointPlacements[unit.joint_id]
+                before[unit.name] = _SIGN[unit.chain] * workpiece.actInv(pre).action
+            J[:, p.index] = before[unit.name][:, c]
+        else:  # polynomial
+            if unit.name not in normalized:
+                normalized[unit.name] = normalized_position(
+                    unit, unit_position(model, data, unit, q)
+                )
+            J[:, p.index] = adjoints[unit.name][:, c] * normalized[unit.name] ** p.degree
     return J
 
 
 def error_jacobians(machine: Machine, poses: Sequence[np.ndarray | Mapping[str, object]]) -> np.ndarray:
-    """Error Jacobians at many poses, shape (P, 6, 6n); see :func:`error_jacobian`."""
+    """Error Jacobians at many poses, shape (P, 6, len(machine.parameters)).
+
+    See :func:`error_jacobian`.
+    """
     return np.stack([error_jacobian(machine, q) for q in poses])
 
 

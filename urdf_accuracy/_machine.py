@@ -4,8 +4,12 @@ Conventions used throughout the package:
 
 * SI units inside: metres and radians.
 * A unit's frame is the child link frame of its joint, after the joint motion. Unit j's
-  error ``eps_j = (dx, dy, dz, da, db, dg)`` is a rigid displacement of that frame expressed
-  in it: ``T_actual = T_nominal(q) * exp6(eps_j)``.
+  error motion ``eps_j = (dx, dy, dz, da, db, dg)`` is a rigid displacement of that frame
+  expressed in it: ``T_actual = T_nominal(q) * exp6(eps_j)``. Location errors act before the
+  motion (:mod:`urdf_accuracy._location`), assembly errors on fixed joints
+  (:mod:`urdf_accuracy._assembly`), position-dependent error motions are polynomials or
+  measured tables (:mod:`urdf_accuracy._motions`); all are off unless asked for, by option
+  or by the sidecar ``<name>.accuracy.toml`` (:mod:`urdf_accuracy._sidecar`).
 * Twists and Motion vectors are ordered as Pinocchio orders them: linear, then angular.
 * The machine coordinate system is the root link's frame (the bed, B0).
 """
@@ -23,7 +27,12 @@ from typing import Literal
 import numpy as np
 import pinocchio as pin
 
-from ._parameters import ErrorParameter, parameters_for_units
+from ._assembly import AssemblyJoint, assembly_joints, assembly_parameters
+from ._description import MachineDescription, _option_error, describe
+from ._location import location_parameters
+from ._motions import ErrorTable, polynomial_parameters, read_error_table
+from ._parameters import COMPONENTS, ErrorParameter, parameters_for_units, signed_permutation
+from ._sidecar import CostParameters, Function, Sidecar, cost_parameters, read_sidecar, sidecar_path
 from ._units import parse_quantity
 from ._urdf import MOVABLE_TYPES, UrdfTree, check_meshes, read_urdf
 from .exceptions import (
@@ -31,6 +40,7 @@ from .exceptions import (
     FrameNotFound,
     JointNotFound,
     QuantityError,
+    SidecarError,
     UrdfStructureError,
 )
 
@@ -61,8 +71,9 @@ class MetaActionUnit:
         mimic: The joint this one mimics, or None.
         lower: Lower position limit (m or rad), None if unbounded.
         upper: Upper position limit (m or rad), None if unbounded.
-        axis_letter: The ISO 841 machine axis (X Y Z for a linear axis along the machine's
-            x, y, z; A B C for a rotary axis about them) where it is unambiguous, else None.
+        axis_letter: The ISO 841 machine axis: given by option or sidecar, else X Y Z for a
+            linear axis along the machine's x, y, z and A B C for a rotary axis about them
+            where that is unambiguous, else None.
     """
 
     name: str
@@ -114,7 +125,15 @@ class Machine:
         name: The robot name in the URDF.
         model: The Pinocchio model (do not modify it).
         units: The meta-action units, in the order of the model.
-        parameters: The error parameters, six per unit (dx dy dz da db dg).
+        parameters: The error parameters in vector order: six error motions per unit
+            (dx dy dz da db dg), then the active location errors, polynomial coefficients and
+            assembly errors (see :class:`ErrorParameter` ``.group``).
+        description: What the machine was told beyond its URDF (options and sidecar).
+        sidecar: The sidecar file read, or None.
+        assembly_joints: The fixed joints that carry assembly errors.
+        tables: ``{joint: ErrorTable}``, the measured error motions.
+        polynomials: ``{joint: {component: degree}}`` of the polynomial error motions.
+        fma: The function -> motion -> unit tree (empty if not described).
         tool: The tool frame.
         workpiece: The workpiece frame.
         root: The root link (the bed, B0).
@@ -131,7 +150,12 @@ class Machine:
         workpiece: str,
         package_dirs: Sequence[Path],
         meshes: Mapping[str, Path | None],
+        description: MachineDescription | None = None,
     ):
+        description = description or MachineDescription()
+        self.description = description
+        self.sidecar = description.sidecar.path if description.sidecar else None
+        self.fma: tuple[Function, ...] = description.fma
         self.path = tree.path
         self.name = model.name
         self.model = model
@@ -145,15 +169,68 @@ class Machine:
         self.workpiece = workpiece
         self.tool_frame_id = _frame_id(model, tool)
         self.workpiece_frame_id = _frame_id(model, workpiece)
-        self.units = _build_units(model, tree, self.tool_frame_id, self.workpiece_frame_id)
-        self.parameters: tuple[ErrorParameter, ...] = parameters_for_units(self.units, model)
+        self.units = _build_units(
+            model, tree, self.tool_frame_id, self.workpiece_frame_id, description.axis_letters
+        )
         self._units_by_name = {u.name: u for u in self.units}
+        motion = parameters_for_units(self.units, model)
+        data = model.createData()
+        pin.forwardKinematics(model, data, pin.neutral(model))
+        permutations = {u.name: signed_permutation(data.oMi[u.joint_id].rotation) for u in self.units}
+        location = location_parameters(self.units, permutations, description.location, len(motion))
+        self.polynomials = _polynomial_degrees(self.units, motion, description)
+        polynomial = polynomial_parameters(
+            motion, self.polynomials, self.units, len(motion) + len(location)
+        )
+        self.assembly_joints: tuple[AssemblyJoint, ...] = assembly_joints(
+            model, tree, description.assembly, tool, workpiece
+        )
+        assembly = assembly_parameters(
+            self.assembly_joints, len(motion) + len(location) + len(polynomial)
+        )
+        self.parameters: tuple[ErrorParameter, ...] = tuple(
+            [*motion, *location, *polynomial, *assembly]
+        )
+        self.tables: dict[str, ErrorTable] = _read_tables(self.units, motion, description)
+        for joint, table in self.tables.items():
+            for component in table.columns:
+                if self.polynomials.get(joint, {}).get(component):
+                    raise _option_error(
+                        str(self.sidecar) if self.sidecar else None,
+                        description.sources.get("motions", "motions"),
+                        f"error motion {joint}.{component} is both a polynomial and a column of "
+                        f"the table {table.path}; give it one model",
+                        f"motions.{joint}",
+                    )
 
     def __repr__(self) -> str:
         return (
             f"Machine({self.name!r}, units=[{', '.join(u.name for u in self.units)}], "
             f"tool={self.tool!r}, workpiece={self.workpiece!r})"
         )
+
+    @property
+    def n_parameters(self) -> int:
+        """Length of the error vector, ``len(self.parameters)``."""
+        return len(self.parameters)
+
+    def parameter(self, name: str) -> ErrorParameter:
+        """The parameter of a name or ISO name.
+
+        Raises:
+            ParameterNotFound: No parameter has that name.
+        """
+        from .exceptions import ParameterNotFound
+
+        for p in self.parameters:
+            if name in (p.name, p.iso_name):
+                return p
+        raise ParameterNotFound(name, [p.name for p in self.parameters])
+
+    def cost_parameters(self, joint: str) -> CostParameters | None:
+        """The cost parameters ``a exp(-x / b)`` of a unit from the sidecar, or None."""
+        self.unit(joint)
+        return cost_parameters(self.description.cost, joint)
 
     @property
     def n_units(self) -> int:
@@ -290,7 +367,11 @@ def _frame_id(model: pin.Model, name: str) -> int:
 
 
 def _build_units(
-    model: pin.Model, tree: UrdfTree, tool_id: int, workpiece_id: int
+    model: pin.Model,
+    tree: UrdfTree,
+    tool_id: int,
+    workpiece_id: int,
+    given_letters: Mapping[str, str] | None = None,
 ) -> tuple[MetaActionUnit, ...]:
     tool_support = set(model.supports[model.frames[tool_id].parentJoint])
     workpiece_support = set(model.supports[model.frames[workpiece_id].parentJoint])
@@ -306,6 +387,12 @@ def _build_units(
         k = int(np.argmax(np.abs(axis_root)))
         aligned = abs(abs(axis_root[k]) - 1.0) < 1e-9
         letters[j] = ("XYZ" if kind == "prismatic" else "ABC")[k] if aligned else None
+    given = dict(given_letters or {})
+    for j in movable:
+        if names[j] in given:
+            letters[j] = given[names[j]]
+        elif letters[j] in given.values():
+            letters[j] = None  # a letter given to another unit wins over a guess
     counts: dict[str, int] = {}
     for letter in letters.values():
         if letter:
@@ -362,6 +449,64 @@ def _joint_axis(model: pin.Model, j: int) -> np.ndarray:
     return axis / np.linalg.norm(axis)
 
 
+def _polynomial_degrees(
+    units: Sequence[MetaActionUnit], motion: Sequence[ErrorParameter], description: MachineDescription
+) -> dict[str, dict[str, int]]:
+    """``{joint: {component: degree}}`` from the given keys (components or ISO names)."""
+    side = str(description.sidecar.path) if description.sidecar else None
+    source = description.sources.get("motions", "motions")
+    out: dict[str, dict[str, int]] = {}
+    for unit in units:
+        given = description.polynomials.get(unit.name)
+        if not given:
+            continue
+        names = {}
+        for p in motion:
+            if p.unit == unit.name:
+                names[p.component] = p.component
+                if p.iso_name:
+                    names[p.iso_name] = p.component
+        degrees: dict[str, int] = {}
+        for key, degree in given.items():
+            if key not in names:
+                raise _option_error(
+                    side, source, f"{key!r} is not an error motion of unit {unit.name!r}; valid: "
+                    f"{', '.join(names)}", f"motions.{unit.name}.{key}"
+                )
+            if degree and unit.is_linear and unit.lower is None:
+                raise _option_error(
+                    side, source, f"unit {unit.name!r} has no travel limits in the URDF; a "
+                    "polynomial error motion is normalised over the travel, so it needs them",
+                    f"motions.{unit.name}.{key}",
+                )
+            if names[key] in degrees:
+                raise _option_error(
+                    side, source, f"error motion {unit.name}.{names[key]} is given twice",
+                    f"motions.{unit.name}.{key}",
+                )
+            degrees[names[key]] = int(degree)
+        out[unit.name] = {c: degrees[c] for c in COMPONENTS if degrees.get(c)}
+    return {k: v for k, v in out.items() if v}
+
+
+def _read_tables(
+    units: Sequence[MetaActionUnit], motion: Sequence[ErrorParameter], description: MachineDescription
+) -> dict[str, ErrorTable]:
+    out = {}
+    for unit in units:
+        path = description.tables.get(unit.name)
+        if path is None:
+            continue
+        columns: dict[str, tuple[str, float]] = {}
+        for p in motion:
+            if p.unit == unit.name:
+                columns[p.component] = (p.component, 1.0)
+                if p.iso_name:
+                    columns[p.iso_name] = (p.component, p.iso_sign)
+        out[unit.name] = read_error_table(path, unit.name, unit.is_linear, columns)
+    return out
+
+
 def _pick_frame(
     tree: UrdfTree, role: str, names: Sequence[str], token: re.Pattern, fallback: Sequence[str]
 ) -> str:
@@ -386,8 +531,18 @@ def load_machine(
     tool: str | None = None,
     workpiece: str | None = None,
     package_dirs: Sequence[str | os.PathLike] | None = None,
+    *,
+    sidecar: str | os.PathLike | bool | None = None,
+    axis_letters: Mapping[str, str] | None = None,
+    location_errors: bool | Sequence[str] | None = None,
+    assembly_errors: bool | Sequence[str] | None = None,
+    motions: Mapping[str, Mapping[str, int]] | None = None,
+    tables: Mapping[str, str | os.PathLike] | None = None,
 ) -> Machine:
-    """Load a machine tool from a URDF file.
+    """Load a machine tool from a URDF file (and its sidecar, if it has one).
+
+    With no sidecar and no options a machine has six error motion parameters per unit; the
+    keyword options (or the sidecar, which they override) add more.
 
     Args:
         path: The URDF file.
@@ -397,6 +552,15 @@ def load_machine(
         workpiece: The workpiece frame. When None: a frame named like ``workpiece``/``part``,
             else the root link.
         package_dirs: Folders in which ``package://`` mesh paths are looked for.
+        sidecar: The machine description TOML. None: ``<stem>.accuracy.toml`` beside the URDF
+            if it exists; False: none; a path: that file (it must exist).
+        axis_letters: ``{joint: letter}``, for joints whose axis letter cannot be guessed
+            (X Y Z U V W linear, A B C rotary).
+        location_errors: True (every unit), a list of units, or False: which units get location
+            errors (the position and orientation of their axis lines, before the motion).
+        assembly_errors: True (every fixed joint), a list of fixed joints, or False.
+        motions: ``{joint: {component or ISO name: degree}}``: polynomial error motions.
+        tables: ``{joint: CSV file}``: measured error motion tables.
 
     Returns:
         The machine.
@@ -407,6 +571,9 @@ def load_machine(
         UrdfStructureError: Several root links, no movable joint, floating or planar joints.
         FrameNotFound: ``tool`` or ``workpiece`` is not a frame of the machine.
         AmbiguousFrame: The tool (or workpiece) frame cannot be found unambiguously.
+        SidecarError: The sidecar is bad (unknown key, unknown joint, bad unit, ...).
+        MachineOptionError: An option names an unknown joint or a wrong letter or degree.
+        ErrorTableError: A measured table cannot be read.
 
     Warns:
         MeshNotFoundWarning: Mesh files that cannot be found (the kinematics load regardless).
@@ -419,7 +586,23 @@ def load_machine(
     except (RuntimeError, ValueError) as exc:  # pragma: no cover - read_urdf catches the known cases
         raise UrdfStructureError(str(tree.path), f"Pinocchio cannot build a model: {exc}") from None
     _check_yourdfpy(tree)
+    side: Sidecar | None = None
+    if sidecar is None:
+        candidate = sidecar_path(tree.path)
+        side = read_sidecar(candidate) if candidate.is_file() else None
+    elif sidecar is not False and sidecar is not True:
+        side = read_sidecar(sidecar)
+    elif sidecar is True:
+        side = read_sidecar(sidecar_path(tree.path))
     frames = list(tree.links) + list(tree.joints)
+    if side is not None:
+        for role, name in (("tool", side.tool), ("workpiece", side.workpiece)):
+            if name is not None and name not in frames:
+                raise SidecarError(
+                    str(side.path), str(FrameNotFound(name, role, frames)), f"machine.{role}"
+                )
+        tool = tool if tool is not None else side.tool
+        workpiece = workpiece if workpiece is not None else side.workpiece
     for role, name in (("tool", tool), ("workpiece", workpiece)):
         if name is not None and name not in frames:
             raise FrameNotFound(name, role, frames)
@@ -432,7 +615,10 @@ def load_machine(
         raise UrdfStructureError(
             str(tree.path), f"the tool and the workpiece are the same frame {tool!r}", tool
         )
-    return Machine(tree, model, tool, workpiece, dirs, meshes)
+    description = describe(
+        tree, side, axis_letters, location_errors, assembly_errors, motions, tables
+    )
+    return Machine(tree, model, tool, workpiece, dirs, meshes, description)
 
 
 def _check_yourdfpy(tree: UrdfTree) -> None:

@@ -1,8 +1,14 @@
-"""Error parameters: six per meta-action unit, their names, and vectors from named values.
+"""Error parameters: their names, groups, ISO 230 names, and vectors from named values.
 
-A machine with n units has an error vector of shape (6n,): unit i's components
-``(dx, dy, dz, da, db, dg)`` (metres, radians) at ``6i .. 6i+5``, a rigid displacement of the
-unit's frame after its motion, expressed in that frame.
+A machine with n units has at least six parameters per unit, the error motions: unit i's
+components ``(dx, dy, dz, da, db, dg)`` (metres, radians) at ``6i .. 6i+5``, a rigid
+displacement of the unit's frame after its motion, expressed in that frame. Further groups,
+when activated (see :func:`urdf_accuracy.load_machine`), follow in this order: location
+errors (``<joint>.location.<component>``, before the motion, see
+:mod:`urdf_accuracy._location`), polynomial coefficients of position-dependent error
+motions (``<joint>.<component>.p<k>``, see :mod:`urdf_accuracy._motions`) and assembly
+errors of fixed joints (``<fixed joint>.<component>``, see :mod:`urdf_accuracy._assembly`).
+The error vector has ``len(machine.parameters)`` entries in that order.
 
 Names are ``<joint>.<component>`` (``X.dy``). Where a unit is a machine axis (its
 ``axis_letter``) and its frame is aligned with the machine axes up to a signed permutation,
@@ -37,20 +43,31 @@ if TYPE_CHECKING:
     from ._machine import Machine, MetaActionUnit
 
 COMPONENTS = ("dx", "dy", "dz", "da", "db", "dg")
+GROUPS = ("motion", "location", "polynomial", "assembly")
 
 
 @dataclass(frozen=True)
 class ErrorParameter:
-    """One error component of one unit.
+    """One error parameter: a component of a unit's error motion, location or assembly error.
 
     Attributes:
-        name: ``<joint>.<component>``, e.g. ``X.dy``.
-        unit: The joint name.
-        component: One of ``dx dy dz da db dg``.
+        name: ``<joint>.<component>`` (``X.dy``), ``<joint>.location.<component>``
+            (``C.location.dx``), ``<joint>.<component>.p<k>`` (``X.dy.p2``) or, for a fixed
+            joint, ``<joint>.<component>``.
+        unit: The joint name (a movable joint; for an assembly error, the fixed joint).
+        component: One of ``dx dy dz da db dg``: the direction in the parameter's frame.
         index: Position in the machine's error vector.
         kind: ``"length"`` (dx dy dz, metres) or ``"angle"`` (da db dg, radians).
-        iso_name: The ISO 230-1 name (``EYX``), or None.
+        iso_name: The ISO 230 name (``EYX``, ``X0C``, ``C0Y``, ``EYX.p2``), or None.
         iso_sign: +1 or -1: the component equals ``iso_sign`` times the ISO value.
+        group: ``"motion"`` (error motion after the joint motion, constant part),
+            ``"location"`` (the axis line's position or orientation, before the motion),
+            ``"polynomial"`` (coefficient of ``u**degree`` of an error motion, u the unit's
+            position normalised to [-1, 1] over its travel; value in m or rad at u = 1) or
+            ``"assembly"`` (a fixed joint's placement error, after its origin).
+        degree: The power of the normalised position (``"polynomial"``), else 0.
+        reference: For the orientation location error of a linear axis (a squareness), the
+            machine axis it is measured against (``"X"`` for ``C0Y``), else None.
     """
 
     name: str
@@ -60,6 +77,14 @@ class ErrorParameter:
     kind: Literal["length", "angle"]
     iso_name: str | None = None
     iso_sign: float = 1.0
+    group: str = "motion"
+    degree: int = 0
+    reference: str | None = None
+
+    @property
+    def label(self) -> str:
+        """``"EYX (X.dy)"``: the ISO name with the joint name alongside, else the name."""
+        return f"{self.iso_name} ({self.name})" if self.iso_name else self.name
 
     @property
     def si_unit(self) -> str:
@@ -117,17 +142,18 @@ def error_vector(
 
     Args:
         machine: The machine.
-        errors: ``{name: value}`` with names ``<joint>.<component>`` or ISO 230-1 names, or
-            nested ``{joint: {component: value}}``; a value is a number (SI) or a string with a
-            unit (``"1.54um"``, ``"2arcsec"``). Parameters not named are zero. An array of
-            shape (6n,) or (n, 6) is taken as SI. None means no error.
+        errors: ``{name: value}`` with the parameters' names or ISO 230 names, or nested
+            ``{joint: {component: value}}`` (``{"C": {"location": {"dx": ...}}}``); a value is
+            a number (SI) or a string with a unit (``"1.54um"``, ``"2arcsec"``). Parameters
+            not named are zero. An array of shape (len(machine.parameters),) is taken as SI
+            (with only the six error motions per unit, shape (n, 6) too). None means no error.
         source: Where the values came from (a file name), named in error messages.
 
     Raises:
         ParameterNotFound: A name that is not a parameter (the message lists the valid ones).
         QuantityError: A value that is not finite or has a missing, unknown or wrong unit.
     """
-    n = 6 * machine.n_units
+    n = len(machine.parameters)
     if errors is None:
         return np.zeros(n)
     if isinstance(errors, np.ndarray) or (
@@ -136,8 +162,8 @@ def error_vector(
         array = np.asarray(errors, dtype=float)
         if array.size != n:
             raise QuantityError(
-                errors, f"an error array must have {n} values (6 per unit), got shape "
-                f"{array.shape}", source
+                errors, f"an error array must have {n} values (one per parameter of "
+                f"machine.parameters), got shape {array.shape}", source
             )
         if not np.all(np.isfinite(array)):
             raise QuantityError(errors, "the error array holds NaN or infinite values", source)
@@ -166,13 +192,14 @@ def error_vector(
     return out
 
 
-def _flatten(errors: Mapping[str, object]) -> list[tuple[str, object]]:
+def _flatten(errors: Mapping[str, object], prefix: str = "") -> list[tuple[str, object]]:
     items = []
     for key, value in errors.items():
+        name = f"{prefix}{key}"
         if isinstance(value, Mapping):
-            items += [(f"{key}.{inner}", v) for inner, v in value.items()]
+            items += _flatten(value, name + ".")
         else:
-            items.append((str(key), value))
+            items.append((name, value))
     return items
 
 
@@ -213,7 +240,44 @@ def load_errors(machine: Machine, path: str | os.PathLike) -> np.ndarray:
 
 
 def errors_table(machine: Machine, errors: np.ndarray) -> dict[str, float]:
-    """``{<joint>.<component>: value in SI}`` of an error vector."""
+    """``{parameter name: value in SI}`` of an error vector."""
     values = np.asarray(errors, dtype=float).reshape(-1)
     return {p.name: float(values[p.index]) for p in machine.parameters}
+
+
+def parameter_rows(machine: Machine, errors: np.ndarray | None = None) -> list[dict[str, object]]:
+    """One JSON-ready row per parameter: names (ISO and joint), group, SI unit and values.
+
+    Args:
+        machine: The machine.
+        errors: An error vector (shape (len(machine.parameters),), SI), or None.
+
+    Returns:
+        Rows ``{"name", "iso_name", "joint", "group", "component", "degree", "reference",
+        "unit"}`` plus, with errors, ``"value"`` (SI, in the parameter's own sense) and
+        ``"iso_value"`` (along or about the machine's positive axis; None without ISO name).
+    """
+    values = None if errors is None else np.asarray(errors, dtype=float).reshape(-1)
+    rows = []
+    for p in machine.parameters:
+        row: dict[str, object] = {
+            "name": p.name,
+            "iso_name": p.iso_name,
+            "joint": p.unit,
+            "group": p.group,
+            "component": p.component,
+            "degree": p.degree,
+            "reference": p.reference,
+            "unit": p.si_unit,
+        }
+        if values is not None:
+            row["value"] = float(values[p.index])
+            row["iso_value"] = p.iso_sign * float(values[p.index]) if p.iso_name else None
+        rows.append(row)
+    return rows
+
+
+def signed_permutation(rotation: np.ndarray) -> list[tuple[int, float]] | None:
+    """For a rotation that is a signed permutation: frame axis i -> (machine axis, sign)."""
+    return _signed_permutation(rotation)
 

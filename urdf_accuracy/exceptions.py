@@ -175,3 +175,68 @@ class ErrorsFileError(UrdfAccuracyError):
         self.path = str(path)
         self.reason = reason
         super().__init__(f"{self.path}: {reason}")
+
+
+class MachineOptionError(UrdfAccuracyError):
+    """A machine description option (axis letters, error groups, motions, tables) that is bad.
+
+    Attributes:
+        path: Where the option came from: the sidecar file, or the option's name.
+        key: The offending key (dotted, e.g. ``"motions.X.EYX"``), if any.
+        reason: What is wrong and what would be valid.
+    """
+
+    def __init__(self, path: str, reason: str, key: str | None = None):
+        self.path = str(path)
+        self.key = key
+        self.reason = reason
+        where = f" [{key}]" if key else ""
+        super().__init__(f"{self.path}{where}: {reason}")
+
+
+class SidecarError(MachineOptionError):
+    """A machine description sidecar (``<name>.accuracy.toml``) with bad content."""
+
+
+class ErrorTableError(UrdfAccuracyError):
+    """A measured error table (CSV) that cannot be read.
+
+    Attributes:
+        path: The CSV file.
+        line: The line number (1-based) of the problem, if any.
+        reason: What is wrong and what would be valid.
+    """
+
+    def __init__(self, path: str, reason: str, line: int | None = None):
+        self.path = str(path)
+        self.line = line
+        self.reason = reason
+        where = f", line {line}" if line else ""
+        super().__init__(f"{self.path}{where}: {reason}")
+
+
+class TableRangeError(UrdfAccuracyError, ValueError):
+    """A pose outside the measured range of an error table: tables are not extrapolated.
+
+    Attributes:
+        path: The CSV file.
+        joint: The unit whose table it is.
+        position: The unit's position (m or rad).
+        lower: The first measured position (m or rad).
+        upper: The last measured position (m or rad).
+    """
+
+    def __init__(self, path: str, joint: str, position: float, lower: float, upper: float,
+                 linear: bool):
+        self.path = str(path)
+        self.joint = joint
+        self.position = position
+        self.lower = lower
+        self.upper = upper
+        scale, symbol = (1e3, "mm") if linear else (57.29577951308232, "deg")
+        super().__init__(
+            f"{self.path}: joint {joint!r} at {position * scale:.6g} {symbol} is outside the "
+            f"measured range {lower * scale:.6g} .. {upper * scale:.6g} {symbol} of its error "
+            "table; a table is not extrapolated: measure the whole travel or keep the pose "
+            "inside it"
+        )
