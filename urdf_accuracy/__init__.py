@@ -6,35 +6,46 @@ first order, and maps an accuracy target onto the units' errors.
 """
 
 from ._analysis import ErrorAnalysis, analyze_errors
+from ._assembly import AssemblyJoint
+from ._description import MachineDescription
 from ._kinematics import (
     error_jacobian,
     error_jacobians,
     error_twist,
+    measured_error_twist,
     perturbed_tool_placement,
     tool_placement,
     tool_point_jacobian,
 )
 from ._machine import Machine, MetaActionUnit, load_machine
+from ._motions import ErrorTable, read_error_table
 from ._parameters import (
     COMPONENTS,
+    GROUPS,
     ErrorParameter,
     error_vector,
     errors_table,
     load_errors,
+    parameter_rows,
     read_errors_file,
 )
 from ._screw import ErrorScrew, screw_from_twist, twist_from_screw
+from ._sidecar import CostParameters, Function, Motion, Sidecar, read_sidecar, sidecar_path
 from ._units import format_quantity, parse_quantity
 from .exceptions import (
     AmbiguousFrame,
     ErrorsFileError,
+    ErrorTableError,
     FrameNotFound,
     JointNotFound,
     MachineFileError,
     MachineFileNotFound,
+    MachineOptionError,
     MeshNotFoundWarning,
     ParameterNotFound,
     QuantityError,
+    SidecarError,
+    TableRangeError,
     UrdfAccuracyError,
     UrdfAccuracyWarning,
     UrdfStructureError,
@@ -44,20 +55,32 @@ __version__ = "0.1.0"
 
 __all__ = [
     "COMPONENTS",
+    "GROUPS",
     "AmbiguousFrame",
+    "AssemblyJoint",
+    "CostParameters",
     "ErrorAnalysis",
     "ErrorParameter",
     "ErrorScrew",
+    "ErrorTable",
+    "ErrorTableError",
     "ErrorsFileError",
     "FrameNotFound",
+    "Function",
     "JointNotFound",
     "Machine",
+    "MachineDescription",
     "MachineFileError",
     "MachineFileNotFound",
+    "MachineOptionError",
     "MeshNotFoundWarning",
     "MetaActionUnit",
+    "Motion",
     "ParameterNotFound",
     "QuantityError",
+    "Sidecar",
+    "SidecarError",
+    "TableRangeError",
     "UrdfAccuracyError",
     "UrdfAccuracyWarning",
     "UrdfStructureError",
@@ -70,10 +93,15 @@ __all__ = [
     "format_quantity",
     "load_errors",
     "load_machine",
+    "measured_error_twist",
+    "parameter_rows",
     "parse_quantity",
     "perturbed_tool_placement",
+    "read_error_table",
     "read_errors_file",
+    "read_sidecar",
     "screw_from_twist",
+    "sidecar_path",
     "tool_placement",
     "tool_point_jacobian",
     "twist_from_screw",

@@ -8,9 +8,16 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from ._kinematics import error_jacobian, perturbed_tool_placement, tool_placement
+from ._kinematics import (
+    _error_motions,
+    error_jacobian,
+    measured_error_twist,
+    perturbed_tool_placement,
+    tool_placement,
+    tool_point_jacobian,
+)
 from ._machine import Machine
-from ._parameters import error_vector
+from ._parameters import error_vector, parameter_rows
 from ._screw import ErrorScrew, screw_from_twist
 
 
@@ -23,16 +30,22 @@ class ErrorAnalysis:
 
     Attributes:
         positions: Joint positions of the pose, ``{joint: m or rad}``.
-        errors: The error vector, shape (6n,), SI.
+        errors: The error vector, shape (len(machine.parameters),), SI.
         twist: Exact ``log6(D)``, ``T_wt_actual = D T_wt_nominal``.
-        first_order: ``J(q) errors``.
+        first_order: ``J(q) errors`` plus the measured tables' first-order twist.
         screw: The error screw of the exact twist.
         tool_position: Nominal tool point in workpiece coordinates (m), shape (3,).
         tool_position_error: Exact position error of the tool point (m), shape (3,).
         unit_names: The units, in vector order.
-        unit_screws: Each unit's own error screw, in the unit's frame.
-        unit_twists: Each unit's first-order contribution to the twist, shape (n, 6).
-        jacobian: J(q), shape (6, 6n).
+        unit_screws: Each unit's own error screw, in the unit's frame: of its error motion at
+            the pose (constant, polynomial and table parts together).
+        unit_twists: Each unit's first-order contribution to the twist (all its parameters and
+            its table), shape (n, 6).
+        jacobian: J(q), shape (6, len(machine.parameters)).
+        parameters: JSON-ready rows of every parameter (see :func:`parameter_rows`) with its
+            value and its first-order contribution to the tool point's position error
+            (``"tool_position_error"``, m, workpiece coordinates).
+        measured_twist: First-order twist of the measured tables, shape (6,).
     """
 
     positions: dict[str, float]
@@ -46,6 +59,8 @@ class ErrorAnalysis:
     unit_screws: tuple[ErrorScrew, ...]
     unit_twists: np.ndarray
     jacobian: np.ndarray
+    parameters: tuple[dict, ...] = ()
+    measured_twist: np.ndarray = None  # type: ignore[assignment]
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, ErrorAnalysis):
@@ -58,8 +73,9 @@ class ErrorAnalysis:
             and all(
                 np.array_equal(getattr(self, f), getattr(other, f))
                 for f in ("errors", "twist", "first_order", "tool_position",
-                          "tool_position_error", "unit_twists", "jacobian")
+                          "tool_position_error", "unit_twists", "jacobian", "measured_twist")
             )
+            and self.parameters == other.parameters
         )
 
     __hash__ = None  # type: ignore[assignment]
@@ -95,6 +111,9 @@ class ErrorAnalysis:
             "tool_position_error": _l(self.tool_position_error),
             "tool_position_error_first_order": _l(self.tool_position_error_first_order),
             "orientation_error": self.orientation_error,
+            "measured_twist": {"linear": _l(self.measured_twist[:3]),
+                               "angular": _l(self.measured_twist[3:])},
+            "parameters": list(self.parameters),
             "units": [
                 {
                     "name": name,
@@ -140,21 +159,40 @@ def analyze_errors(
     actual = perturbed_tool_placement(machine, eps, config)
     twist = np.asarray(pin.log6(actual * nominal.inverse()).vector).copy()
     J = error_jacobian(machine, config)
-    blocks = eps.reshape(machine.n_units, 6)
-    unit_twists = np.stack(
-        [J[:, 6 * i : 6 * i + 6] @ blocks[i] for i in range(machine.n_units)]
+    measured = measured_error_twist(machine, config)
+    pin.forwardKinematics(machine.model, machine._data, config)
+    blocks, _, _ = _error_motions(machine, eps, config, machine._data)
+    unit_of = np.array(
+        [-1 if p.group == "assembly" else machine.unit(p.unit).index for p in machine.parameters]
     )
+    unit_twists = np.stack(
+        [J[:, unit_of == i] @ eps[unit_of == i] for i in range(machine.n_units)]
+    )
+    if machine.tables:
+        measured_only = np.zeros_like(eps)
+        table_blocks, _, _ = _error_motions(machine, measured_only, config, machine._data)
+        for unit in machine.units:
+            unit_twists[unit.index] += J[:, 6 * unit.index : 6 * unit.index + 6] @ table_blocks[
+                unit.index
+            ]
+    tool_position = np.asarray(nominal.translation).copy()
+    point = tool_point_jacobian(J, tool_position)
+    rows = parameter_rows(machine, eps)
+    for row, p in zip(rows, machine.parameters, strict=True):
+        row["tool_position_error"] = _l(point[:, p.index] * eps[p.index])
     return ErrorAnalysis(
         positions=positions,
         errors=eps,
         twist=twist,
-        first_order=J @ eps,
+        first_order=J @ eps + measured,
         screw=screw_from_twist(twist),
-        tool_position=np.asarray(nominal.translation).copy(),
+        tool_position=tool_position,
         tool_position_error=np.asarray(actual.translation - nominal.translation).copy(),
         unit_names=tuple(u.name for u in machine.units),
         unit_screws=tuple(screw_from_twist(b) for b in blocks),
         unit_twists=unit_twists,
         jacobian=J,
+        parameters=tuple(rows),
+        measured_twist=measured,
     )
 

@@ -94,20 +94,27 @@ def assembly_joints(
                 stack.append(kid)
         below_joints = {child_joint[link] for link in below_links}
         frames = tuple(
-            i for i, frame in enumerate(model.frames)
+            i
+            for i, frame in enumerate(model.frames)
             if frame.parentJoint == parent_joint
-            and (frame.name in below_links if frame.type == pin.BODY else frame.name in below_joints)
+            and (
+                frame.name in below_links if frame.type == pin.BODY else frame.name in below_joints
+            )
             and frame.type in (pin.BODY, pin.FIXED_JOINT)
         )
         joints = tuple(
-            j for j in range(1, model.njoints)
+            j
+            for j in range(1, model.njoints)
             if model.parents[j] == parent_joint and model.names[j] in below_joints
         )
         on_tool, on_workpiece = child in tool_links, child in workpiece_links
         chain = (
-            "common" if on_tool and on_workpiece
-            else "tool" if on_tool
-            else "workpiece" if on_workpiece
+            "common"
+            if on_tool and on_workpiece
+            else "tool"
+            if on_tool
+            else "workpiece"
+            if on_workpiece
             else "none"
         )
         depth = len(_ancestor_links(tree, child)) - 1

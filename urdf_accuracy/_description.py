@@ -14,7 +14,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ._sidecar import LINEAR_LETTERS, ROTARY_LETTERS, MAX_DEGREE, Function, Sidecar
+from ._sidecar import LINEAR_LETTERS, MAX_DEGREE, ROTARY_LETTERS, Function, Sidecar
 from ._urdf import MOVABLE_TYPES, UrdfTree
 from .exceptions import MachineOptionError, SidecarError
 
@@ -70,9 +70,11 @@ def _joint_list(
         value = [value]
     for name in value:
         if name not in valid:
-            raise _option_error(side, 
-                source, f"{name!r} is not a {what} of the machine; valid: "
-                f"{', '.join(valid) or '(none)'}", key
+            raise _option_error(
+                side,
+                source,
+                f"{name!r} is not a {what} of the machine; valid: {', '.join(valid) or '(none)'}",
+                key,
             )
     return tuple(n for n in valid if n in set(value))
 
@@ -111,25 +113,34 @@ def describe(
     ):
         for joint, letter in given.items():
             if joint not in movable:
-                raise _option_error(side, 
-                    source, f"{joint!r} is not a movable joint of {tree.path}; valid joints: "
-                    f"{', '.join(movable)}", f"axes.{joint}"
+                raise _option_error(
+                    side,
+                    source,
+                    f"{joint!r} is not a movable joint of {tree.path}; valid joints: "
+                    f"{', '.join(movable)}",
+                    f"axes.{joint}",
                 )
             linear = tree.joints[joint][0] == "prismatic"
             valid = LINEAR_LETTERS if linear else ROTARY_LETTERS
             if not isinstance(letter, str) or len(letter) != 1 or letter not in valid:
-                raise _option_error(side, 
-                    source, f"axis letter {letter!r} for the {'linear' if linear else 'rotary'} "
-                    f"joint {joint!r}: valid letters are {', '.join(valid)}", f"axes.{joint}"
+                raise _option_error(
+                    side,
+                    source,
+                    f"axis letter {letter!r} for the {'linear' if linear else 'rotary'} "
+                    f"joint {joint!r}: valid letters are {', '.join(valid)}",
+                    f"axes.{joint}",
                 )
             letters[joint] = letter
             letter_source[joint] = source
     seen: dict[str, str] = {}
     for joint, letter in letters.items():
         if letter in seen:
-            raise _option_error(side, 
-                letter_source[joint], f"axis letter {letter!r} is given to both {seen[letter]!r} "
-                f"and {joint!r}; each axis letter names one unit", f"axes.{joint}"
+            raise _option_error(
+                side,
+                letter_source[joint],
+                f"axis letter {letter!r} is given to both {seen[letter]!r} "
+                f"and {joint!r}; each axis letter names one unit",
+                f"axes.{joint}",
             )
         seen[letter] = joint
     if letters:
@@ -138,13 +149,15 @@ def describe(
     value, sources["location"] = pick(
         location_errors, sidecar.location if sidecar else None, "location_errors"
     )
-    location = _joint_list(value, movable, sources["location"], "errors.location", "movable joint",
-                           side)
+    location = _joint_list(
+        value, movable, sources["location"], "errors.location", "movable joint", side
+    )
     value, sources["assembly"] = pick(
         assembly_errors, sidecar.assembly if sidecar else None, "assembly_errors"
     )
-    assembly = _joint_list(value, fixed, sources["assembly"], "errors.assembly", "fixed joint",
-                           side)
+    assembly = _joint_list(
+        value, fixed, sources["assembly"], "errors.assembly", "fixed joint", side
+    )
 
     polynomials: dict[str, dict[str, int]] = {}
     sources["motions"] = side or "load_machine(motions=...)"
@@ -154,17 +167,23 @@ def describe(
     ):
         for joint, degrees in given.items():
             if joint not in movable:
-                raise _option_error(side, 
-                    source, f"{joint!r} is not a movable joint (a unit); valid units: "
-                    f"{', '.join(movable)}", f"motions.{joint}"
+                raise _option_error(
+                    side,
+                    source,
+                    f"{joint!r} is not a movable joint (a unit); valid units: {', '.join(movable)}",
+                    f"motions.{joint}",
                 )
             for name, degree in dict(degrees).items():
-                if isinstance(degree, bool) or not isinstance(degree, int) or not (
-                    0 <= degree <= MAX_DEGREE
+                if (
+                    isinstance(degree, bool)
+                    or not isinstance(degree, int)
+                    or not (0 <= degree <= MAX_DEGREE)
                 ):
-                    raise _option_error(side, 
-                        source, f"polynomial degree must be an integer 0 .. {MAX_DEGREE}, got "
-                        f"{degree!r}", f"motions.{joint}.{name}"
+                    raise _option_error(
+                        side,
+                        source,
+                        f"polynomial degree must be an integer 0 .. {MAX_DEGREE}, got {degree!r}",
+                        f"motions.{joint}.{name}",
                     )
             polynomials[joint] = dict(degrees)
             if source != side:
@@ -177,30 +196,45 @@ def describe(
     ):
         for joint, path in given.items():
             if joint not in movable:
-                raise _option_error(side, 
-                    source, f"{joint!r} is not a movable joint (a unit); valid units: "
-                    f"{', '.join(movable)}", f"motions.{joint}.table"
+                raise _option_error(
+                    side,
+                    source,
+                    f"{joint!r} is not a movable joint (a unit); valid units: {', '.join(movable)}",
+                    f"motions.{joint}.table",
                 )
             table_files[joint] = path
     cost = dict(sidecar.cost) if sidecar else {}
     for joint in cost:
         if joint != "default" and joint not in movable:
-            raise _option_error(side, 
-                side or "cost", f"{joint!r} is not a unit of the machine; give 'default' or one "
-                f"of {', '.join(movable)}", f"cost.{joint}"
+            raise _option_error(
+                side,
+                side or "cost",
+                f"{joint!r} is not a unit of the machine; give 'default' or one "
+                f"of {', '.join(movable)}",
+                f"cost.{joint}",
             )
     fma = sidecar.fma if sidecar else ()
     for function in fma:
         for motion in function.motions:
             for unit in motion.units:
                 if unit not in movable:
-                    raise _option_error(side, 
-                        side or "fma", f"{unit!r} is not a unit (movable joint) of the machine; "
-                        f"valid units: {', '.join(movable)}", f"fma.{function.name}.{motion.name}"
+                    raise _option_error(
+                        side,
+                        side or "fma",
+                        f"{unit!r} is not a unit (movable joint) of the machine; "
+                        f"valid units: {', '.join(movable)}",
+                        f"fma.{function.name}.{motion.name}",
                     )
     if sidecar:
         sources["cost"] = sources["fma"] = side  # type: ignore[assignment]
     return MachineDescription(
-        sidecar=sidecar, axis_letters=letters, location=location, assembly=assembly,
-        polynomials=polynomials, tables=table_files, cost=cost, fma=fma, sources=sources,
+        sidecar=sidecar,
+        axis_letters=letters,
+        location=location,
+        assembly=assembly,
+        polynomials=polynomials,
+        tables=table_files,
+        cost=cost,
+        fma=fma,
+        sources=sources,
     )

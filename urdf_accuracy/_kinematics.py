@@ -137,7 +137,8 @@ def _error_motions(
         elif value:  # polynomial
             if unit.name not in positions:
                 positions[unit.name] = unit_position(machine.model, data, unit, q)
-            after[unit.index, c] += value * normalized_position(unit, positions[unit.name]) ** p.degree
+            u = normalized_position(unit, positions[unit.name])
+            after[unit.index, c] += value * u**p.degree
     for name, table in machine.tables.items():
         unit = machine.unit(name)
         after[unit.index] += table.at(unit_position(machine.model, data, unit, q))

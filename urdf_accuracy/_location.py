@@ -44,7 +44,9 @@ def location_components(axis: np.ndarray, linear: bool) -> tuple[str, ...]:
         ``("da", "dg")`` for a linear axis along y, ``("dx", "dy", "da", "db")`` for a
         rotary axis along z, and so on.
     """
-    across = sorted(int(k) for k in np.argsort(np.abs(np.asarray(axis, dtype=float)), kind="stable")[:2])
+    across = sorted(
+        int(k) for k in np.argsort(np.abs(np.asarray(axis, dtype=float)), kind="stable")[:2]
+    )
     rotations = tuple(COMPONENTS[3 + k] for k in across)
     if linear:
         return rotations

@@ -176,7 +176,9 @@ class Machine:
         motion = parameters_for_units(self.units, model)
         data = model.createData()
         pin.forwardKinematics(model, data, pin.neutral(model))
-        permutations = {u.name: signed_permutation(data.oMi[u.joint_id].rotation) for u in self.units}
+        permutations = {
+            u.name: signed_permutation(data.oMi[u.joint_id].rotation) for u in self.units
+        }
         location = location_parameters(self.units, permutations, description.location, len(motion))
         self.polynomials = _polynomial_degrees(self.units, motion, description)
         polynomial = polynomial_parameters(
@@ -343,7 +345,7 @@ class Machine:
         return out
 
     def random_positions(self, rng: np.random.Generator, n: int) -> list[dict[str, float]]:
-        """n joint positions drawn uniformly within the limits (continuous joints: a turn)."""
+        """N joint positions drawn uniformly within the limits (continuous joints: a turn)."""
         draws = []
         for _ in range(n):
             pose = {}
@@ -450,7 +452,9 @@ def _joint_axis(model: pin.Model, j: int) -> np.ndarray:
 
 
 def _polynomial_degrees(
-    units: Sequence[MetaActionUnit], motion: Sequence[ErrorParameter], description: MachineDescription
+    units: Sequence[MetaActionUnit],
+    motion: Sequence[ErrorParameter],
+    description: MachineDescription,
 ) -> dict[str, dict[str, int]]:
     """``{joint: {component: degree}}`` from the given keys (components or ISO names)."""
     side = str(description.sidecar.path) if description.sidecar else None
@@ -490,7 +494,9 @@ def _polynomial_degrees(
 
 
 def _read_tables(
-    units: Sequence[MetaActionUnit], motion: Sequence[ErrorParameter], description: MachineDescription
+    units: Sequence[MetaActionUnit],
+    motion: Sequence[ErrorParameter],
+    description: MachineDescription,
 ) -> dict[str, ErrorTable]:
     out = {}
     for unit in units:

@@ -100,8 +100,9 @@ class ErrorTable:
             if self.lower - span <= s + 2 * math.pi * turns <= self.upper + span:
                 s += 2 * math.pi * turns
         if not self.lower - span <= s <= self.upper + span:
-            raise TableRangeError(self.path, self.joint, float(position), self.lower, self.upper,
-                                  self.linear)
+            raise TableRangeError(
+                self.path, self.joint, float(position), self.lower, self.upper, self.linear
+            )
         s = min(max(s, self.lower), self.upper)
         return np.array([np.interp(s, self.positions, self.values[:, c]) for c in range(6)])
 
@@ -147,12 +148,19 @@ def read_error_table(
     header_line, header = rows[0]
     if len(header) < 2:
         raise ErrorTableError(
-            path_s, "the header needs a position column and at least one component column, "
-            f"e.g. 'X,EXX,EYX'; valid components: {', '.join(columns)}", header_line
+            path_s,
+            "the header needs a position column and at least one component column, "
+            f"e.g. 'X,EXX,EYX'; valid components: {', '.join(columns)}",
+            header_line,
         )
     match = _HEADER.match(header[0])
-    position_scale = _scale(match.group(2) if match else None,
-                            "length" if linear else "angle", path_s, header_line, header[0])
+    position_scale = _scale(
+        match.group(2) if match else None,
+        "length" if linear else "angle",
+        path_s,
+        header_line,
+        header[0],
+    )
     if not linear and not (match and match.group(2)):
         position_scale = math.pi / 180.0
     targets: list[tuple[int, float]] = []
@@ -162,8 +170,10 @@ def read_error_table(
         name = match.group(1) if match else cell.strip()
         if name not in columns:
             raise ErrorTableError(
-                path_s, f"unknown column {cell.strip()!r} for joint {joint!r}; valid columns: "
-                f"{', '.join(columns)}", header_line
+                path_s,
+                f"unknown column {cell.strip()!r} for joint {joint!r}; valid columns: "
+                f"{', '.join(columns)}",
+                header_line,
             )
         component, sign = columns[name]
         c = COMPONENTS.index(component)
@@ -173,16 +183,15 @@ def read_error_table(
             )
         seen[c] = name
         kind = "length" if c < 3 else "angle"
-        targets.append((c, sign * _scale(match.group(2) if match else None, kind, path_s,
-                                         header_line, cell)))
+        targets.append(
+            (c, sign * _scale(match.group(2) if match else None, kind, path_s, header_line, cell))
+        )
     if len(rows) < 3:
         raise ErrorTableError(path_s, "a table needs at least two data rows to interpolate")
     positions, values = [], []
     for number, row in rows[1:]:
         if len(row) != len(header):
-            raise ErrorTableError(
-                path_s, f"{len(row)} cells, the header has {len(header)}", number
-            )
+            raise ErrorTableError(path_s, f"{len(row)} cells, the header has {len(header)}", number)
         try:
             numbers = [float(cell) for cell in row]
         except ValueError:
@@ -197,8 +206,10 @@ def read_error_table(
         values.append(value)
         if len(positions) > 1 and positions[-1] <= positions[-2]:
             raise ErrorTableError(
-                path_s, f"position {numbers[0]:g} does not increase on the one before; the "
-                "positions must strictly increase", number
+                path_s,
+                f"position {numbers[0]:g} does not increase on the one before; the "
+                "positions must strictly increase",
+                number,
             )
     return ErrorTable(
         path=path_s,

@@ -75,7 +75,7 @@ class CostParameters:
     b_angle: float
 
     def b(self, kind: str) -> float:
-        """b of a parameter kind (``"length"``: m, ``"angle"``: rad)."""
+        """B of a parameter kind (``"length"``: m, ``"angle"``: rad)."""
         return self.b_length if kind == "length" else self.b_angle
 
 
@@ -140,7 +140,8 @@ def _table(path: Path, value: object, key: str, valid: tuple[str, ...] | None) -
         for name in value:
             if name not in valid:
                 raise SidecarError(
-                    str(path), f"unknown key {name!r}; valid keys: {', '.join(valid)}",
+                    str(path),
+                    f"unknown key {name!r}; valid keys: {', '.join(valid)}",
                     f"{key}.{name}" if key else name,
                 )
     return value
@@ -180,26 +181,34 @@ def read_sidecar(path: str | os.PathLike) -> Sidecar:
     machine = _table(path, content.get("machine", {}), "machine", _MACHINE)
     tool = _string(path, machine["tool"], "machine.tool") if "tool" in machine else None
     workpiece = (
-        _string(path, machine["workpiece"], "machine.workpiece") if "workpiece" in machine
-        else None
+        _string(path, machine["workpiece"], "machine.workpiece") if "workpiece" in machine else None
     )
     description = (
         _string(path, machine["description"], "machine.description")
-        if "description" in machine else None
+        if "description" in machine
+        else None
     )
     axes = {}
     for joint, letter in _table(path, content.get("axes", {}), "axes", None).items():
-        if not isinstance(letter, str) or len(letter) != 1 or letter not in (
-            LINEAR_LETTERS + ROTARY_LETTERS
+        if (
+            not isinstance(letter, str)
+            or len(letter) != 1
+            or letter not in (LINEAR_LETTERS + ROTARY_LETTERS)
         ):
             raise SidecarError(
-                str(path), f"axis letter {letter!r} is not one of {LINEAR_LETTERS} (linear) or "
-                f"{ROTARY_LETTERS} (rotary)", f"axes.{joint}"
+                str(path),
+                f"axis letter {letter!r} is not one of {LINEAR_LETTERS} (linear) or "
+                f"{ROTARY_LETTERS} (rotary)",
+                f"axes.{joint}",
             )
         axes[joint] = letter
     errors = _table(path, content.get("errors", {}), "errors", _ERRORS)
-    location = _switch(path, errors["location"], "errors.location") if "location" in errors else None
-    assembly = _switch(path, errors["assembly"], "errors.assembly") if "assembly" in errors else None
+    location = (
+        _switch(path, errors["location"], "errors.location") if "location" in errors else None
+    )
+    assembly = (
+        _switch(path, errors["assembly"], "errors.assembly") if "assembly" in errors else None
+    )
     polynomials: dict[str, dict[str, int]] = {}
     tables: dict[str, Path] = {}
     for joint, spec in _table(path, content.get("motions", {}), "motions", None).items():
@@ -215,12 +224,15 @@ def read_sidecar(path: str | os.PathLike) -> Sidecar:
                 )
             _table(path, value, key, ("polynomial",))
             degree = value.get("polynomial")
-            if isinstance(degree, bool) or not isinstance(degree, int) or not (
-                0 <= degree <= MAX_DEGREE
+            if (
+                isinstance(degree, bool)
+                or not isinstance(degree, int)
+                or not (0 <= degree <= MAX_DEGREE)
             ):
                 raise SidecarError(
-                    str(path), f"polynomial degree must be an integer 0 .. {MAX_DEGREE}, got "
-                    f"{degree!r}", f"{key}.polynomial"
+                    str(path),
+                    f"polynomial degree must be an integer 0 .. {MAX_DEGREE}, got {degree!r}",
+                    f"{key}.polynomial",
                 )
             polynomials.setdefault(joint, {})[name] = degree
     cost: dict[str, dict[str, float]] = {}
@@ -231,19 +243,30 @@ def read_sidecar(path: str | os.PathLike) -> Sidecar:
         motions = _table(path, motions, f"fma.{function}", None)
         items = []
         for motion, units in motions.items():
-            if not isinstance(units, list) or not units or not all(
-                isinstance(u, str) for u in units
+            if (
+                not isinstance(units, list)
+                or not units
+                or not all(isinstance(u, str) for u in units)
             ):
                 raise SidecarError(
-                    str(path), f"must be a non-empty list of unit (joint) names, got {units!r}",
+                    str(path),
+                    f"must be a non-empty list of unit (joint) names, got {units!r}",
                     f"fma.{function}.{motion}",
                 )
             items.append(Motion(motion, tuple(units)))
         fma.append(Function(function, tuple(items)))
     return Sidecar(
-        path=path, tool=tool, workpiece=workpiece, description=description, axes=axes,
-        location=location, assembly=assembly, polynomials=polynomials, tables=tables,
-        cost=cost, fma=tuple(fma),
+        path=path,
+        tool=tool,
+        workpiece=workpiece,
+        description=description,
+        axes=axes,
+        location=location,
+        assembly=assembly,
+        polynomials=polynomials,
+        tables=tables,
+        cost=cost,
+        fma=tuple(fma),
     )
 
 
@@ -266,9 +289,7 @@ def _cost(path: Path, spec: Mapping[str, object], key: str) -> dict[str, float]:
     return out
 
 
-def cost_parameters(
-    cost: Mapping[str, Mapping[str, float]], joint: str
-) -> CostParameters | None:
+def cost_parameters(cost: Mapping[str, Mapping[str, float]], joint: str) -> CostParameters | None:
     """A unit's cost parameters: its own keys over ``default``; None when neither gives a and b.
 
     Where only b (a length) is given, b_angle is its SI number in rad (1 um as 1 urad: a lever

@@ -13,7 +13,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from .exceptions import MachineFileError, MachineFileNotFound, MeshNotFoundWarning, UrdfStructureError
+from .exceptions import (
+    MachineFileError,
+    MachineFileNotFound,
+    MeshNotFoundWarning,
+    UrdfStructureError,
+)
 
 MOVABLE_TYPES = ("prismatic", "revolute", "continuous")
 SUPPORTED_TYPES = (*MOVABLE_TYPES, "fixed")

@@ -26,6 +26,33 @@ def add_machine_arguments(parser: argparse.ArgumentParser) -> None:
         "--package-dir", metavar="DIR", action="append", default=[],
         help="folder where package:// meshes are found (repeatable)",
     )
+    group = parser.add_argument_group(
+        "machine description", "beyond the URDF; these override the sidecar "
+        "<name>.accuracy.toml beside the URDF, which is read when it exists"
+    )
+    side = group.add_mutually_exclusive_group()
+    side.add_argument("--sidecar", metavar="TOML", help="the machine description file to read")
+    side.add_argument("--no-sidecar", action="store_true", help="read no sidecar")
+    group.add_argument(
+        "--axis", metavar="JOINT=LETTER", action="append", default=[],
+        help="axis letter of a joint (X Y Z U V W linear, A B C rotary); repeatable",
+    )
+    group.add_argument(
+        "--location-errors", action="store_true",
+        help="give every unit its location errors (axis line position and orientation)",
+    )
+    group.add_argument(
+        "--assembly-errors", action="store_true",
+        help="give every fixed joint six assembly errors",
+    )
+    group.add_argument(
+        "--polynomial", metavar="JOINT.MOTION=DEGREE", action="append", default=[],
+        help="a polynomial error motion, e.g. X.EYX=2 or X.dy=2; repeatable",
+    )
+    group.add_argument(
+        "--table", metavar="JOINT=CSV", action="append", default=[],
+        help="a measured error table of a unit (CSV: position, then ISO columns); repeatable",
+    )
 
 
 def add_pose_argument(parser: argparse.ArgumentParser) -> None:
@@ -37,10 +64,38 @@ def add_pose_argument(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _pairs(values: Sequence[str], option: str, example: str) -> dict[str, str]:
+    out = {}
+    for pair in values:
+        name, sep, value = pair.partition("=")
+        if not sep or not name.strip() or not value.strip():
+            raise QuantityError(pair, f"{option} {pair!r}: write {example}")
+        out[name.strip()] = value.strip()
+    return out
+
+
 def machine_from_args(args: argparse.Namespace) -> Machine:
-    """Load the machine the arguments name."""
+    """Load the machine the arguments name (the description options are optional)."""
+    sidecar = False if getattr(args, "no_sidecar", False) else getattr(args, "sidecar", None)
+    motions: dict[str, dict[str, int]] = {}
+    for key, degree in _pairs(getattr(args, "polynomial", []), "--polynomial",
+                              "JOINT.MOTION=DEGREE, e.g. X.EYX=2").items():
+        joint, dot, motion = key.rpartition(".")
+        if not dot or not joint or not degree.isdigit():
+            raise QuantityError(
+                key, f"--polynomial {key}={degree}: write JOINT.MOTION=DEGREE, e.g. X.EYX=2"
+            )
+        motions.setdefault(joint, {})[motion] = int(degree)
     return load_machine(
-        args.urdf, tool=args.tool, workpiece=args.workpiece, package_dirs=args.package_dir
+        args.urdf, tool=args.tool, workpiece=args.workpiece, package_dirs=args.package_dir,
+        sidecar=sidecar,
+        axis_letters=_pairs(getattr(args, "axis", []), "--axis", "JOINT=LETTER, e.g. j1=X")
+        or None,
+        location_errors=True if getattr(args, "location_errors", False) else None,
+        assembly_errors=True if getattr(args, "assembly_errors", False) else None,
+        motions=motions or None,
+        tables=_pairs(getattr(args, "table", []), "--table", "JOINT=CSV, e.g. X=x_axis.csv")
+        or None,
     )
 
 

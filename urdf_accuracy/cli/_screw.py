@@ -114,4 +114,24 @@ def report(machine: Machine, a: ErrorAnalysis) -> str:
             machine.unit(name).chain,
         ])
     lines.append(table(["unit", "e (mm)", "e (um)", "|w| (urad)", "pitch (mm/rad)", "chain"], rows))
+    if machine.tables:
+        lines += [
+            "",
+            f"Measured error tables ({', '.join(machine.tables)}): first-order twist "
+            f"{vector(a.measured_twist[:3], UM)} um, {vector(a.measured_twist[3:], URAD)} urad "
+            "(included above)",
+        ]
+    given = [row for row in a.parameters if row.get("value")]
+    if given:
+        given.sort(key=lambda row: -float(np.linalg.norm(row["tool_position_error"])))
+        lines += ["", "Errors given, largest effect on the tool point first (first order):"]
+        rows = []
+        for row in given:
+            value = row["value"]
+            shown = f"{value / UM:.4g} um" if row["unit"] == "m" else f"{value / URAD:.4g} urad"
+            dp = np.asarray(row["tool_position_error"])
+            rows.append([row["iso_name"] or "-", row["name"], row["group"], shown,
+                         vector(dp, UM), f"{np.linalg.norm(dp) / UM:.4g}"])
+        lines.append(table(["ISO 230", "parameter", "group", "value", "tool point dp (um)",
+                            "|dp| (um)"], rows))
     return "\n".join(lines)
