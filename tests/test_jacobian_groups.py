@@ -1,0 +1,123 @@
+"""Every Jacobian column of every parameter group against central finite differences of
+the exact (perturbed Pinocchio model) tool placement, and backward compatibility."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import urdf_accuracy as ua
+from _machines_helpers import FIVE_AXIS, ROBOTS, finite_difference_jacobian, urdf
+
+SHARED = Path("/work/shared/urdf")
+
+
+def _everything(path, **extra):
+    machine = ua.load_machine(path, sidecar=False)
+    motions = {u.name: {"dx": 1, "dy": 2, "db": 3} for u in machine.units if u.lower is not None
+               or not u.is_linear}
+    return ua.load_machine(path, sidecar=False, location_errors=True, assembly_errors=True,
+                           motions=motions, **extra)
+
+
+@pytest.mark.parametrize("name", FIVE_AXIS)
+def test_every_column_on_five_axis_machines(name):
+    machine = _everything(urdf(name))
+    groups = {p.group for p in machine.parameters}
+    assert groups == {"motion", "location", "polynomial", "assembly"}
+    rng = np.random.default_rng(2024)
+    for pose in machine.random_positions(rng, 3):
+        q = machine.configuration(pose)
+        J = ua.error_jacobian(machine, q)
+        assert J.shape == (6, len(machine.parameters))
+        F = finite_difference_jacobian(machine, q)
+        assert np.abs(F - J).max() < 1e-8
+
+
+@pytest.mark.parametrize("name", ["hmc_4axis", "lathe_2axis"])
+def test_every_column_on_the_other_machines(name):
+    machine = _everything(urdf(name))
+    q = machine.configuration(machine.random_positions(np.random.default_rng(5), 1)[0])
+    assert np.abs(finite_difference_jacobian(machine, q) - ua.error_jacobian(machine, q)).max() < 1e-8
+
+
+@pytest.mark.skipif(not SHARED.is_dir(), reason="the shared third-party URDFs are not here")
+@pytest.mark.filterwarnings("ignore::urdf_accuracy.MeshNotFoundWarning")
+def test_third_party_urdfs_with_fixed_joints_between_units():
+    """The Comau's revolute joints hang off fixed *_passive joints: assembly errors there
+    perturb the downstream joint placements."""
+    machine = ua.load_machine(SHARED / "pbi_comau_nj290.urdf", tool="printing_coupling_frame",
+                              location_errors=True,
+                              assembly_errors=True)
+    assert any(a.joints for a in machine.assembly_joints)
+    q = machine.configuration(machine.random_positions(np.random.default_rng(9), 1)[0])
+    assert np.abs(finite_difference_jacobian(machine, q) - ua.error_jacobian(machine, q)).max() < 1e-8
+
+
+def test_exact_and_first_order_agree_for_small_errors():
+    machine = _everything(urdf("table_table_5axis"))
+    rng = np.random.default_rng(3)
+    scale = np.where([p.kind == "length" for p in machine.parameters], 5e-6, 2e-5)
+    errors = rng.normal(size=len(machine.parameters)) * scale
+    pose = machine.random_positions(rng, 1)[0]
+    a = ua.analyze_errors(machine, errors, pose)
+    # second-order remainder: (20 urad)^2 * lever arms of ~1 m and ~70 terms
+    assert np.abs(a.twist - a.first_order).max() < 1e-7
+    assert np.linalg.norm(a.twist[:3]) > 1e-5  # not trivially small
+    # the unit contributions and the assembly ones add up to the first-order twist
+    assembly = sum(
+        a.jacobian[:, p.index] * errors[p.index]
+        for p in machine.parameters if p.group == "assembly"
+    )
+    assert a.unit_twists.sum(axis=0) + assembly == pytest.approx(a.first_order, abs=1e-15)
+
+
+def test_polynomial_columns_scale_with_the_normalised_position():
+    machine = ua.load_machine(urdf("head_table_5axis"), sidecar=False, motions={"X": {"EYX": 2}})
+    p1, p2 = machine.parameter("EYX.p1"), machine.parameter("EYX.p2")
+    assert (p1.name, p2.name, p2.degree, p2.kind) == ("X.dy.p1", "X.dy.p2", 2, "length")
+    base = machine.parameter("EYX").index
+    for x, u in ((-0.35, -1.0), (0.0, 0.0), (0.175, 0.5), (0.35, 1.0)):
+        J = ua.error_jacobian(machine, {"X": x})
+        assert J[:, p1.index] == pytest.approx(u * J[:, base], abs=1e-15)
+        assert J[:, p2.index] == pytest.approx(u**2 * J[:, base], abs=1e-15)
+    # exact: at the end of the travel EYX = p0 + p1 + p2; the part moves by it along y
+    errors = {"EYX": 1e-6, "EYX.p1": 2e-6, "EYX.p2": -4e-6}
+    a = ua.analyze_errors(machine, errors, {"X": 0.35})
+    assert a.tool_position_error == pytest.approx([0, 1e-6, 0], abs=1e-15)
+    a = ua.analyze_errors(machine, errors, {"X": -0.175})
+    assert a.tool_position_error == pytest.approx([0, -(1e-6 - 1e-6 - 1e-6), 0], abs=1e-15)
+
+
+def test_backward_compatible_without_sidecar_and_options():
+    """Six parameters per unit, unchanged names, order and Jacobian (J = [s_j Ad(wMj)])."""
+    from urdf_accuracy._parameters import parameters_for_units
+
+    for path in (ROBOTS / "vmc_3axis.urdf", ROBOTS / "pallet_changer.urdf", urdf("hmc_4axis")):
+        machine = ua.load_machine(path)
+        assert machine.parameters == parameters_for_units(machine.units, machine.model)
+        assert [p.index for p in machine.parameters] == list(range(6 * machine.n_units))
+        assert all(p.group == "motion" for p in machine.parameters)
+        q = machine.configuration(machine.random_positions(np.random.default_rng(1), 1)[0])
+        J = ua.error_jacobian(machine, q)
+        F = finite_difference_jacobian(machine, q)
+        assert J.shape == (6, 6 * machine.n_units) and np.abs(F - J).max() < 1e-8
+        assert ua.error_vector(machine, np.zeros((machine.n_units, 6))).shape == (6 * machine.n_units,)
+        assert not machine.tables and not machine.fma and machine.sidecar is None
+
+
+def test_error_vector_takes_iso_names_of_every_group():
+    machine = _everything(urdf("table_table_5axis"))
+    e = ua.error_vector(machine, {"X0C": "3um", "C0Y": "2urad", "EYA.p2": "1um",
+                                  "A": {"location": {"db": "4urad"}}, "workpiece_clamp.dz": 1e-6})
+    rows = {r["name"]: r for r in ua.parameter_rows(machine, e)}
+    assert rows["C.location.dx"]["value"] == pytest.approx(3e-6)
+    assert rows["Y.location.dg"]["iso_name"] == "C0Y"
+    assert rows["Y.location.dg"]["reference"] == "X"
+    assert rows["A.dy.p2"]["value"] == pytest.approx(1e-6)
+    assert rows["A.location.db"]["iso_name"] == "B0A"
+    assert rows["workpiece_clamp.dz"]["group"] == "assembly"
+    with pytest.raises(ua.ParameterNotFound, match=r"unknown error parameter 'X0Q'"):
+        ua.error_vector(machine, {"X0Q": 1e-6})
