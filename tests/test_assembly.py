@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 import pytest
+from _machines_helpers import urdf
 
 import urdf_accuracy as ua
-from _machines_helpers import ROBOTS, urdf
 
 
 def test_off_by_default_and_on_by_option():
@@ -17,7 +17,9 @@ def test_off_by_default_and_on_by_option():
     joints = [a.name for a in machine.assembly_joints]
     assert joints == ["workpiece_clamp", "spindle_nose", "tool_holder"]
     assert {a.name: a.chain for a in machine.assembly_joints} == {
-        "workpiece_clamp": "workpiece", "spindle_nose": "tool", "tool_holder": "tool"
+        "workpiece_clamp": "workpiece",
+        "spindle_nose": "tool",
+        "tool_holder": "tool",
     }
     names = [p.name for p in machine.parameters if p.group == "assembly"]
     assert names[:6] == [f"workpiece_clamp.{c}" for c in ua.COMPONENTS]

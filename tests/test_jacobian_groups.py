@@ -7,19 +7,23 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from _machines_helpers import FIVE_AXIS, ROBOTS, finite_difference_jacobian, urdf
 
 import urdf_accuracy as ua
-from _machines_helpers import FIVE_AXIS, ROBOTS, finite_difference_jacobian, urdf
 
 SHARED = Path("/work/shared/urdf")
 
 
 def _everything(path, **extra):
     machine = ua.load_machine(path, sidecar=False)
-    motions = {u.name: {"dx": 1, "dy": 2, "db": 3} for u in machine.units if u.lower is not None
-               or not u.is_linear}
-    return ua.load_machine(path, sidecar=False, location_errors=True, assembly_errors=True,
-                           motions=motions, **extra)
+    motions = {
+        u.name: {"dx": 1, "dy": 2, "db": 3}
+        for u in machine.units
+        if u.lower is not None or not u.is_linear
+    }
+    return ua.load_machine(
+        path, sidecar=False, location_errors=True, assembly_errors=True, motions=motions, **extra
+    )
 
 
 @pytest.mark.parametrize("name", FIVE_AXIS)
@@ -40,7 +44,9 @@ def test_every_column_on_five_axis_machines(name):
 def test_every_column_on_the_other_machines(name):
     machine = _everything(urdf(name))
     q = machine.configuration(machine.random_positions(np.random.default_rng(5), 1)[0])
-    assert np.abs(finite_difference_jacobian(machine, q) - ua.error_jacobian(machine, q)).max() < 1e-8
+    assert (
+        np.abs(finite_difference_jacobian(machine, q) - ua.error_jacobian(machine, q)).max() < 1e-8
+    )
 
 
 @pytest.mark.skipif(not SHARED.is_dir(), reason="the shared third-party URDFs are not here")
@@ -48,12 +54,17 @@ def test_every_column_on_the_other_machines(name):
 def test_third_party_urdfs_with_fixed_joints_between_units():
     """The Comau's revolute joints hang off fixed *_passive joints: assembly errors there
     perturb the downstream joint placements."""
-    machine = ua.load_machine(SHARED / "pbi_comau_nj290.urdf", tool="printing_coupling_frame",
-                              location_errors=True,
-                              assembly_errors=True)
+    machine = ua.load_machine(
+        SHARED / "pbi_comau_nj290.urdf",
+        tool="printing_coupling_frame",
+        location_errors=True,
+        assembly_errors=True,
+    )
     assert any(a.joints for a in machine.assembly_joints)
     q = machine.configuration(machine.random_positions(np.random.default_rng(9), 1)[0])
-    assert np.abs(finite_difference_jacobian(machine, q) - ua.error_jacobian(machine, q)).max() < 1e-8
+    assert (
+        np.abs(finite_difference_jacobian(machine, q) - ua.error_jacobian(machine, q)).max() < 1e-8
+    )
 
 
 def test_exact_and_first_order_agree_for_small_errors():
@@ -69,7 +80,8 @@ def test_exact_and_first_order_agree_for_small_errors():
     # the unit contributions and the assembly ones add up to the first-order twist
     assembly = sum(
         a.jacobian[:, p.index] * errors[p.index]
-        for p in machine.parameters if p.group == "assembly"
+        for p in machine.parameters
+        if p.group == "assembly"
     )
     assert a.unit_twists.sum(axis=0) + assembly == pytest.approx(a.first_order, abs=1e-15)
 
@@ -104,14 +116,24 @@ def test_backward_compatible_without_sidecar_and_options():
         J = ua.error_jacobian(machine, q)
         F = finite_difference_jacobian(machine, q)
         assert J.shape == (6, 6 * machine.n_units) and np.abs(F - J).max() < 1e-8
-        assert ua.error_vector(machine, np.zeros((machine.n_units, 6))).shape == (6 * machine.n_units,)
+        assert ua.error_vector(machine, np.zeros((machine.n_units, 6))).shape == (
+            6 * machine.n_units,
+        )
         assert not machine.tables and not machine.fma and machine.sidecar is None
 
 
 def test_error_vector_takes_iso_names_of_every_group():
     machine = _everything(urdf("table_table_5axis"))
-    e = ua.error_vector(machine, {"X0C": "3um", "C0Y": "2urad", "EYA.p2": "1um",
-                                  "A": {"location": {"db": "4urad"}}, "workpiece_clamp.dz": 1e-6})
+    e = ua.error_vector(
+        machine,
+        {
+            "X0C": "3um",
+            "C0Y": "2urad",
+            "EYA.p2": "1um",
+            "A": {"location": {"db": "4urad"}},
+            "workpiece_clamp.dz": 1e-6,
+        },
+    )
     rows = {r["name"]: r for r in ua.parameter_rows(machine, e)}
     assert rows["C.location.dx"]["value"] == pytest.approx(3e-6)
     assert rows["Y.location.dg"]["iso_name"] == "C0Y"

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from _machines_helpers import ROBOTS, urdf
 
 import urdf_accuracy as ua
-from _machines_helpers import ROBOTS, urdf
 
 X_TABLE = ROBOTS / "table_table_5axis_X.csv"
 
@@ -17,8 +17,11 @@ def table_table():
 
 
 def _nodes():
-    rows = [line.split(",") for line in X_TABLE.read_text().splitlines()
-            if line and not line.startswith("#")][1:]
+    rows = [
+        line.split(",")
+        for line in X_TABLE.read_text().splitlines()
+        if line and not line.startswith("#")
+    ][1:]
     return np.array([[float(c) for c in row] for row in rows])
 
 
@@ -49,8 +52,11 @@ def test_outside_the_range_is_an_error_not_an_extrapolation(tmp_path):
     assert ua.analyze_errors(machine, None, {"X": "100mm"}).tool_position_error[0] == (
         pytest.approx(0.003e-3, rel=1e-9)  # X carries the tool
     )
-    with pytest.raises(ua.TableRangeError, match=r"short.csv: joint 'X' at 150 mm is outside "
-                       r"the measured range -100 .. 100 mm"):
+    with pytest.raises(
+        ua.TableRangeError,
+        match=r"short.csv: joint 'X' at 150 mm is outside "
+        r"the measured range -100 .. 100 mm",
+    ):
         ua.analyze_errors(machine, None, {"X": "150mm"})
     with pytest.raises(ua.TableRangeError, match="not extrapolated"):
         ua.error_twist(machine, np.zeros(len(machine.parameters)), {"X": -0.2})
@@ -69,8 +75,9 @@ def test_exact_model_at_a_node_equals_constant_errors(table_table):
     J = ua.error_jacobian(plain, pose)
     assert ua.measured_error_twist(table_table, pose) == pytest.approx(J @ constant, abs=1e-18)
     a = ua.analyze_errors(table_table, {"EXZ": "1um"}, pose)
-    assert a.first_order == pytest.approx(J @ (constant + ua.error_vector(plain, {"EXZ": 1e-6})),
-                                          abs=1e-18)
+    assert a.first_order == pytest.approx(
+        J @ (constant + ua.error_vector(plain, {"EXZ": 1e-6})), abs=1e-18
+    )
     assert a.unit_twists.sum(axis=0) == pytest.approx(a.first_order, abs=1e-18)
 
 
@@ -87,8 +94,10 @@ def test_iso_sign_and_header_units(tmp_path):
 
 def test_rotary_table_in_degrees_wraps_a_turn(tmp_path):
     path = tmp_path / "c.csv"
-    path.write_text("C,EXC,EZC\n0,0.001,0.000\n90,0.002,0.001\n180,0.003,0.000\n"
-                    "270,0.002,-0.001\n360,0.001,0.000\n")
+    path.write_text(
+        "C,EXC,EZC\n0,0.001,0.000\n90,0.002,0.001\n180,0.003,0.000\n"
+        "270,0.002,-0.001\n360,0.001,0.000\n"
+    )
     machine = ua.load_machine(urdf("head_table_5axis"), sidecar=False, tables={"C": path})
     table = machine.tables["C"]
     assert table.upper == pytest.approx(2 * np.pi)

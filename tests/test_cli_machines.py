@@ -1,0 +1,158 @@
+"""Command line: info shows the FMA tree, ISO names, tables, costs; options; bad input."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from _machines_helpers import urdf
+
+import urdf_accuracy as ua
+from urdf_accuracy.cli import main
+
+
+def test_info_shows_fma_tree_iso_names_tables_and_costs(capsys):
+    assert main(["info", str(urdf("table_table_5axis"))]) == 0
+    out = capsys.readouterr().out
+    assert "sidecar: " in out and "table_table_5axis.accuracy.toml" in out
+    assert "Function: Five-axis contouring of the part" in out
+    assert "|-- Motion: Linear feed of the tool" in out
+    assert "`-- Unit (meta-action): C (continuous, axis C, workpiece chain)" in out
+    assert "X0C      C.location.dx  location" in out
+    assert (
+        "C0Y      Y.location.dg  location    rad   rotation about z, before the motion "
+        "(squareness against X)" in out
+    )
+    assert (
+        "EYA.p2   A.dy.p2        polynomial  m     translation along y, after the motion, "
+        "times u^2" in out
+    )
+    assert "-250 .. 250 mm  11     EXX EYX EZX EAX EBX ECX" in out
+    assert "A     3    3                5" in out
+
+
+def test_info_json_lists_every_parameter_with_iso_name_and_joint(capsys):
+    assert (
+        main(
+            [
+                "info",
+                str(urdf("head_table_5axis")),
+                "--json",
+                "--no-sidecar",
+                "--location-errors",
+                "--polynomial",
+                "X.EYX=2",
+                "--axis",
+                "B=B",
+            ]
+        )
+        == 0
+    )
+    info = json.loads(capsys.readouterr().out)
+    assert info["sidecar"] is None and info["fma"] == []
+    rows = {r["name"]: r for r in info["parameters"]}
+    assert rows["B.location.dx"] == {
+        "name": "B.location.dx",
+        "iso_name": "X0B",
+        "joint": "B",
+        "group": "location",
+        "component": "dx",
+        "degree": 0,
+        "reference": None,
+        "unit": "m",
+    }
+    assert rows["X.dy.p2"]["iso_name"] == "EYX.p2" and rows["X.dy.p2"]["degree"] == 2
+    assert len(info["parameters"]) == 30 + 14 + 2
+
+
+def test_screw_lists_the_given_errors_by_iso_name(capsys, tmp_path):
+    errors = tmp_path / "e.toml"
+    errors.write_text('X0C = "5um"\nA0B = "10urad"\n"tool_holder.dz" = "1um"\n')
+    assert (
+        main(
+            [
+                "screw",
+                str(urdf("head_table_5axis")),
+                "--errors",
+                str(errors),
+                "--q",
+                "Y=200mm",
+                "--q",
+                "X=100mm",
+            ]
+        )
+        == 0
+    )
+    out = capsys.readouterr().out
+    assert "Errors given, largest effect on the tool point first" in out
+    lines = [line for line in out.splitlines() if line.startswith(("X0C", "A0B", "-  "))]
+    assert lines[0].startswith("X0C      C.location.dx   location  5 um")
+    assert any(line.startswith("-        tool_holder.dz  assembly  1 um") for line in lines)
+
+
+def test_screw_json_has_parameter_rows(capsys, tmp_path):
+    errors = tmp_path / "e.json"
+    errors.write_text('{"EXX": "1um"}')
+    assert (
+        main(
+            [
+                "screw",
+                str(urdf("table_table_5axis")),
+                "--errors",
+                str(errors),
+                "--json",
+                "--q",
+                "X=50mm",
+            ]
+        )
+        == 0
+    )
+    out = json.loads(capsys.readouterr().out)
+    row = next(r for r in out["parameters"] if r["name"] == "X.dx")
+    assert row["iso_name"] == "EXX" and row["value"] == pytest.approx(1e-6)
+    assert row["tool_position_error"] == pytest.approx([1e-6, 0, 0])
+    # the X table of the sidecar at 50 mm
+    machine = ua.load_machine(urdf("table_table_5axis"))
+    twist = ua.measured_error_twist(machine, {"X": 0.05})
+    assert out["measured_twist"]["linear"] == pytest.approx(list(twist[:3]), abs=1e-18)
+    assert abs(twist[0]) > 1e-6
+
+
+@pytest.mark.parametrize(
+    ("args", "match"),
+    [
+        (["--axis", "X"], "--axis 'X': write JOINT=LETTER"),
+        (["--axis", "X=A"], "axis letter 'A' for the linear joint 'X'"),
+        (["--polynomial", "X.EYX=two"], "write JOINT.MOTION=DEGREE"),
+        (["--table", "X=/nonexistent.csv"], "/nonexistent.csv: no such file"),
+        (["--sidecar", "/nonexistent.toml"], "/nonexistent.toml: no such file"),
+    ],
+)
+def test_bad_options_print_one_line_and_exit_2(capsys, args, match):
+    assert main(["info", str(urdf("hmc_4axis")), *args]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("urdf-accuracy: error: ") and match in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_table_out_of_range_on_the_command_line(capsys, tmp_path):
+    table = tmp_path / "x.csv"
+    table.write_text("X,EXX\n-100,0\n100,0.001\n")
+    errors = tmp_path / "e.json"
+    errors.write_text("{}")
+    assert (
+        main(
+            [
+                "screw",
+                str(urdf("hmc_4axis")),
+                "--errors",
+                str(errors),
+                "--table",
+                f"X={table}",
+                "--q",
+                "X=200mm",
+            ]
+        )
+        == 2
+    )
+    assert "is outside the measured range -100 .. 100 mm" in capsys.readouterr().err
