@@ -98,7 +98,8 @@ def test_axis_letters_from_the_sidecar(mill):
         (
             "[machin]\ntool = 'tool'\n",
             ua.SidecarError,
-            r"boring_mill.accuracy.toml \[machin\]: unknown key 'machin'; valid keys: machine, axes",
+            r"boring_mill.accuracy.toml \[machin\]: unknown key .machin.; valid keys: machine, "
+            r"axes",
         ),
         ("[machine]\ntoool = 'tool'\n", ua.SidecarError, r"\[machine.toool\]: unknown key"),
         (
