@@ -3,8 +3,9 @@
 The error of the tool relative to the workpiece is the displacement D, in workpiece
 coordinates, with ``T_wt_actual = D * T_wt_nominal``, ``T_wt`` the tool placement in the
 workpiece frame. Its twist ``log6(D) = (v, w)`` is ordered linear (m) then angular (rad).
-To first order ``log6(D) = J(q) eps``, with eps the machine's error vector (shape (6n,),
-see :mod:`urdf_accuracy._parameters`) and J the 6 x 6n error Jacobian.
+To first order ``log6(D) = J(q) eps``, with eps the machine's error vector (shape (N,),
+N = len(machine.parameters), 6n with only the error motions; see
+:mod:`urdf_accuracy._parameters`) and J the 6 x N error Jacobian.
 
 Unit j's error motion acts after its motion: ``oMj_actual = oMj * exp6(eps_j)``. On the
 tool chain it moves the tool by ``exp6(Ad(wMj) eps_j)`` in workpiece coordinates, on the
@@ -251,11 +252,11 @@ def tool_point_jacobian(J: np.ndarray, tool_position: np.ndarray) -> np.ndarray:
     """First-order map from errors to the tool point's position error, ``v + w x p``.
 
     Args:
-        J: Error Jacobian(s), shape (..., 6, 6n).
+        J: Error Jacobian(s), shape (..., 6, N).
         tool_position: Tool point in workpiece coordinates (m), shape (..., 3).
 
     Returns:
-        Shape (..., 3, 6n), in workpiece coordinates (m).
+        Shape (..., 3, N), in workpiece coordinates (m).
     """
     p = np.asarray(tool_position, dtype=float)
     skew = np.zeros((*p.shape[:-1], 3, 3))

@@ -138,7 +138,7 @@ def _signed_permutation(rotation: np.ndarray) -> list[tuple[int, float]] | None:
 def error_vector(
     machine: Machine, errors: Mapping[str, object] | np.ndarray | None, source: str | None = None
 ) -> np.ndarray:
-    """The machine's error vector (shape (6n,), SI) from named values or an array.
+    """The machine's error vector (shape (len(machine.parameters),), SI) from values.
 
     Args:
         machine: The machine.
@@ -235,7 +235,7 @@ def read_errors_file(path: str | os.PathLike) -> dict[str, object]:
 
 
 def load_errors(machine: Machine, path: str | os.PathLike) -> np.ndarray:
-    """The error vector (shape (6n,), SI) of an errors file; see :func:`error_vector`."""
+    """The error vector (SI) of an errors file; see :func:`error_vector`."""
     return error_vector(machine, read_errors_file(path), source=str(path))
 
 
