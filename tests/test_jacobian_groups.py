@@ -143,3 +143,18 @@ def test_error_vector_takes_iso_names_of_every_group():
     assert rows["workpiece_clamp.dz"]["group"] == "assembly"
     with pytest.raises(ua.ParameterNotFound, match=r"unknown error parameter 'X0Q'"):
         ua.error_vector(machine, {"X0Q": 1e-6})
+
+
+def test_errors_file_export_with_iso_names_reads_back(tmp_path):
+    machine = _everything(urdf("lathe_2axis"))
+    rng = np.random.default_rng(11)
+    errors = rng.normal(size=len(machine.parameters)) * 1e-6
+    errors[machine.parameter("EYZ").index] = 0.0
+    text = ua.toml_from_errors(machine, errors)
+    assert '"X0C" = ' in text and "# C.location.dx, location" in text
+    assert '"EYZ"' not in text and '"EXZ" = ' in text
+    path = tmp_path / "errors.toml"
+    path.write_text(text)
+    assert ua.load_errors(machine, path) == pytest.approx(errors, rel=1e-11, abs=1e-20)
+    path.write_text(ua.toml_from_errors(machine, errors, iso=False))
+    assert ua.load_errors(machine, path) == pytest.approx(errors, rel=1e-11, abs=1e-20)

@@ -28,6 +28,7 @@ from ._parameters import (
     load_errors,
     parameter_rows,
     read_errors_file,
+    toml_from_errors,
 )
 from ._screw import ErrorScrew, screw_from_twist, twist_from_screw
 from ._sidecar import CostParameters, Function, Motion, Sidecar, read_sidecar, sidecar_path
@@ -103,6 +104,7 @@ __all__ = [
     "screw_from_twist",
     "sidecar_path",
     "tool_placement",
+    "toml_from_errors",
     "tool_point_jacobian",
     "twist_from_screw",
 ]

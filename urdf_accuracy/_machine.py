@@ -30,8 +30,8 @@ import pinocchio as pin
 from ._assembly import AssemblyJoint, assembly_joints, assembly_parameters
 from ._description import MachineDescription, _option_error, describe
 from ._location import location_parameters
-from ._motions import ErrorTable, polynomial_parameters, read_error_table
-from ._parameters import COMPONENTS, ErrorParameter, parameters_for_units, signed_permutation
+from ._motions import ErrorTable, polynomial_degrees, polynomial_parameters, read_tables
+from ._parameters import ErrorParameter, parameters_for_units, signed_permutation
 from ._sidecar import CostParameters, Function, Sidecar, cost_parameters, read_sidecar, sidecar_path
 from ._units import parse_quantity
 from ._urdf import MOVABLE_TYPES, UrdfTree, check_meshes, read_urdf
@@ -39,6 +39,7 @@ from .exceptions import (
     AmbiguousFrame,
     FrameNotFound,
     JointNotFound,
+    ParameterNotFound,
     QuantityError,
     SidecarError,
     UrdfStructureError,
@@ -180,7 +181,7 @@ class Machine:
             u.name: signed_permutation(data.oMi[u.joint_id].rotation) for u in self.units
         }
         location = location_parameters(self.units, permutations, description.location, len(motion))
-        self.polynomials = _polynomial_degrees(self.units, motion, description)
+        self.polynomials = polynomial_degrees(self.units, motion, description)
         polynomial = polynomial_parameters(
             motion, self.polynomials, self.units, len(motion) + len(location)
         )
@@ -193,7 +194,7 @@ class Machine:
         self.parameters: tuple[ErrorParameter, ...] = tuple(
             [*motion, *location, *polynomial, *assembly]
         )
-        self.tables: dict[str, ErrorTable] = _read_tables(self.units, motion, description)
+        self.tables: dict[str, ErrorTable] = read_tables(self.units, motion, description)
         for joint, table in self.tables.items():
             for component in table.columns:
                 if self.polynomials.get(joint, {}).get(component):
@@ -222,8 +223,6 @@ class Machine:
         Raises:
             ParameterNotFound: No parameter has that name.
         """
-        from .exceptions import ParameterNotFound
-
         for p in self.parameters:
             if name in (p.name, p.iso_name):
                 return p
@@ -449,68 +448,6 @@ def _joint_axis(model: pin.Model, j: int) -> np.ndarray:
     subspace = np.asarray(data.S).reshape(6, -1)[:, 0]
     axis = subspace[:3] if np.linalg.norm(subspace[:3]) > 1e-12 else subspace[3:]
     return axis / np.linalg.norm(axis)
-
-
-def _polynomial_degrees(
-    units: Sequence[MetaActionUnit],
-    motion: Sequence[ErrorParameter],
-    description: MachineDescription,
-) -> dict[str, dict[str, int]]:
-    """``{joint: {component: degree}}`` from the given keys (components or ISO names)."""
-    side = str(description.sidecar.path) if description.sidecar else None
-    source = description.sources.get("motions", "motions")
-    out: dict[str, dict[str, int]] = {}
-    for unit in units:
-        given = description.polynomials.get(unit.name)
-        if not given:
-            continue
-        names = {}
-        for p in motion:
-            if p.unit == unit.name:
-                names[p.component] = p.component
-                if p.iso_name:
-                    names[p.iso_name] = p.component
-        degrees: dict[str, int] = {}
-        for key, degree in given.items():
-            if key not in names:
-                raise _option_error(
-                    side, source, f"{key!r} is not an error motion of unit {unit.name!r}; valid: "
-                    f"{', '.join(names)}", f"motions.{unit.name}.{key}"
-                )
-            if degree and unit.is_linear and unit.lower is None:
-                raise _option_error(
-                    side, source, f"unit {unit.name!r} has no travel limits in the URDF; a "
-                    "polynomial error motion is normalised over the travel, so it needs them",
-                    f"motions.{unit.name}.{key}",
-                )
-            if names[key] in degrees:
-                raise _option_error(
-                    side, source, f"error motion {unit.name}.{names[key]} is given twice",
-                    f"motions.{unit.name}.{key}",
-                )
-            degrees[names[key]] = int(degree)
-        out[unit.name] = {c: degrees[c] for c in COMPONENTS if degrees.get(c)}
-    return {k: v for k, v in out.items() if v}
-
-
-def _read_tables(
-    units: Sequence[MetaActionUnit],
-    motion: Sequence[ErrorParameter],
-    description: MachineDescription,
-) -> dict[str, ErrorTable]:
-    out = {}
-    for unit in units:
-        path = description.tables.get(unit.name)
-        if path is None:
-            continue
-        columns: dict[str, tuple[str, float]] = {}
-        for p in motion:
-            if p.unit == unit.name:
-                columns[p.component] = (p.component, 1.0)
-                if p.iso_name:
-                    columns[p.iso_name] = (p.component, p.iso_sign)
-        out[unit.name] = read_error_table(path, unit.name, unit.is_linear, columns)
-    return out
 
 
 def _pick_frame(

@@ -30,13 +30,19 @@ import re
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
+from ._description import _option_error
 from ._parameters import COMPONENTS, ErrorParameter
 from ._units import parse_quantity
 from .exceptions import ErrorTableError, QuantityError, TableRangeError
+
+if TYPE_CHECKING:
+    from ._description import MachineDescription
+    from ._machine import MetaActionUnit
 
 _HEADER = re.compile(r"^\s*([^\[\(]+?)\s*(?:[\[\(]\s*([^\]\)]*?)\s*[\]\)])?\s*$")
 _DEFAULT_UNIT = {"length": "mm", "angle": "rad"}
@@ -287,3 +293,73 @@ def normalized_position(unit, position: float) -> float:
     if unit.lower is None or unit.upper is None:
         return position / math.pi
     return (2.0 * position - unit.lower - unit.upper) / (unit.upper - unit.lower)
+
+
+def polynomial_degrees(
+    units: Sequence[MetaActionUnit],
+    motion: Sequence[ErrorParameter],
+    description: MachineDescription,
+) -> dict[str, dict[str, int]]:
+    """``{joint: {component: degree}}`` from the given keys (components or ISO names)."""
+    side = str(description.sidecar.path) if description.sidecar else None
+    source = description.sources.get("motions", "motions")
+    out: dict[str, dict[str, int]] = {}
+    for unit in units:
+        given = description.polynomials.get(unit.name)
+        if not given:
+            continue
+        names = {}
+        for p in motion:
+            if p.unit == unit.name:
+                names[p.component] = p.component
+                if p.iso_name:
+                    names[p.iso_name] = p.component
+        degrees: dict[str, int] = {}
+        for key, degree in given.items():
+            if key not in names:
+                raise _option_error(
+                    side,
+                    source,
+                    f"{key!r} is not an error motion of unit {unit.name!r}; valid: "
+                    f"{', '.join(names)}",
+                    f"motions.{unit.name}.{key}",
+                )
+            if degree and unit.is_linear and unit.lower is None:
+                raise _option_error(
+                    side,
+                    source,
+                    f"unit {unit.name!r} has no travel limits in the URDF; a "
+                    "polynomial error motion is normalised over the travel, so it needs them",
+                    f"motions.{unit.name}.{key}",
+                )
+            if names[key] in degrees:
+                raise _option_error(
+                    side,
+                    source,
+                    f"error motion {unit.name}.{names[key]} is given twice",
+                    f"motions.{unit.name}.{key}",
+                )
+            degrees[names[key]] = int(degree)
+        out[unit.name] = {c: degrees[c] for c in COMPONENTS if degrees.get(c)}
+    return {k: v for k, v in out.items() if v}
+
+
+def read_tables(
+    units: Sequence[MetaActionUnit],
+    motion: Sequence[ErrorParameter],
+    description: MachineDescription,
+) -> dict[str, ErrorTable]:
+    """``{joint: ErrorTable}`` of the tables the description names, columns by ISO name."""
+    out = {}
+    for unit in units:
+        path = description.tables.get(unit.name)
+        if path is None:
+            continue
+        columns: dict[str, tuple[str, float]] = {}
+        for p in motion:
+            if p.unit == unit.name:
+                columns[p.component] = (p.component, 1.0)
+                if p.iso_name:
+                    columns[p.iso_name] = (p.component, p.iso_sign)
+        out[unit.name] = read_error_table(path, unit.name, unit.is_linear, columns)
+    return out

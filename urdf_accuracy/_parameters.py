@@ -281,3 +281,31 @@ def signed_permutation(rotation: np.ndarray) -> list[tuple[int, float]] | None:
     """For a rotation that is a signed permutation: frame axis i -> (machine axis, sign)."""
     return _signed_permutation(rotation)
 
+
+
+def toml_from_errors(machine: Machine, errors: np.ndarray, iso: bool = True) -> str:
+    """An errors file (TOML) of an error vector, readable back with :func:`load_errors`.
+
+    Args:
+        machine: The machine.
+        errors: An error vector, shape (len(machine.parameters),), SI.
+        iso: Write ISO 230 names (and values in the ISO sense) where a parameter has one,
+            with the joint-based name in a comment; else the joint-based names.
+
+    Returns:
+        The text: one ``"name" = "value unit"`` line per nonzero parameter, lengths in um and
+        angles in urad, with 12 significant digits.
+    """
+    values = np.asarray(errors, dtype=float).reshape(-1)
+    lines = [f"# Errors of machine {machine.name!r} ({machine.path}); SI values scaled to um/urad."]
+    for p in machine.parameters:
+        value = float(values[p.index])
+        if value == 0.0:
+            continue
+        name, shown = p.name, value
+        if iso and p.iso_name:
+            name, shown = p.iso_name, p.iso_sign * value
+        unit = "um" if p.kind == "length" else "urad"
+        comment = f"  # {p.name}, {p.group}" if name != p.name else f"  # {p.group}"
+        lines.append(f'"{name}" = "{shown * 1e6:.12g}{unit}"{comment}')
+    return "\n".join(lines) + "\n"
