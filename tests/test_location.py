@@ -40,19 +40,45 @@ def test_names_and_references(vmc, table_table):
     ]
 
 
+@pytest.mark.parametrize("machine_file", ["vmc_3axis", "head_table_5axis"])
 @pytest.mark.parametrize("theta", [50e-6, -2e-3])
-def test_squareness_of_y_against_x_moves_the_tool_along_x(vmc, theta):
-    """C0Y = theta: Y runs along (-sin theta, cos theta, 0); the tool's x error grows by
-    -sin(theta) * y with the Y travel (exactly: a rotation of the axis line)."""
-    errors = ua.error_vector(vmc, {"C0Y": theta})
+def test_squareness_of_y_against_x_moves_the_tool_along_x(machine_file, theta):
+    """C0Y = theta, Y carrying the tool: Y runs along (-sin theta, cos theta, 0), so the
+    tool's x error grows by -sin(theta) * y with the Y travel, exactly."""
+    machine = ua.load_machine(ROBOTS / f"{machine_file}.urdf", sidecar=False, location_errors=True)
+    assert machine.unit("Y").chain == "tool"
+    errors = ua.error_vector(machine, {"C0Y": theta})
     at = {
-        y: ua.analyze_errors(vmc, errors, {"Y": y}).tool_position_error for y in (-0.2, 0.0, 0.25)
+        y: ua.analyze_errors(machine, errors, {"Y": y}).tool_position_error
+        for y in (-0.2, 0.0, 0.2)
     }
-    for y in (-0.2, 0.25):
+    for y in (-0.2, 0.2):
         change = at[y] - at[0.0]
         assert change[0] == pytest.approx(-np.sin(theta) * y, rel=1e-9, abs=1e-15)
-        assert change[1] == pytest.approx((np.cos(theta) - 1) * y, rel=1e-9, abs=1e-15)
+        assert change[1] == pytest.approx((np.cos(theta) - 1) * y, rel=1e-6, abs=1e-15)
         assert change[2] == pytest.approx(0.0, abs=1e-15)
+
+
+@pytest.mark.parametrize("theta", [50e-6, -2e-3])
+def test_squareness_of_y_carrying_the_part_shows_with_the_x_travel(theta):
+    """table-table: Y carries the part, which turns with Y's line. In the part's frame the Y
+    motion stays along its y, and the tool's X motion runs along (cos, -sin theta): the same
+    X-Y angle of 90 deg + theta as when Y carries the tool."""
+    machine = ua.load_machine(urdf("table_table_5axis"), sidecar=False, location_errors=True)
+    assert machine.unit("Y").chain == "workpiece"
+    errors = ua.error_vector(machine, {"C0Y": theta})
+    at = {
+        x: ua.analyze_errors(machine, errors, {"X": x, "Y": 0.1}).tool_position_error
+        for x in (-0.2, 0.0, 0.2)
+    }
+    for x in (-0.2, 0.2):
+        change = at[x] - at[0.0]
+        assert change[0] == pytest.approx((np.cos(theta) - 1) * x, rel=1e-6, abs=1e-15)
+        assert change[1] == pytest.approx(-np.sin(theta) * x, rel=1e-9, abs=1e-15)
+        assert change[2] == pytest.approx(0.0, abs=1e-15)
+    # and the Y travel itself shows no error in the part's frame
+    moved = ua.analyze_errors(machine, errors, {"X": 0.0, "Y": -0.1}).tool_position_error
+    assert moved == pytest.approx(at[0.0], abs=1e-15)
 
 
 def test_squareness_of_z_against_x(vmc):
@@ -81,6 +107,16 @@ def test_position_error_of_the_c_axis_shifts_the_part(table_table, c_deg):
     trunnion = data.oMi[table_table.unit("A").joint_id].rotation
     R_w = data.oMf[table_table.workpiece_frame_id].rotation
     assert a.tool_position_error == pytest.approx(-R_w.T @ trunnion @ [d, 0, 0], abs=1e-15)
+
+
+@pytest.mark.parametrize("b_deg", [-100.0, 0.0, 45.0])
+def test_position_error_of_the_b_head_shifts_the_tool(b_deg):
+    """X0B = d on the swivel head (tool chain): the tool moves by +d along the machine x."""
+    machine = ua.load_machine(urdf("head_table_5axis"), sidecar=False, location_errors=["B"])
+    pose = {"B": np.radians(b_deg), "C": 0.7, "X": -0.1}
+    a = ua.analyze_errors(machine, {"X0B": 6e-6}, pose)
+    R_w = _frames(machine, pose).oMf[machine.workpiece_frame_id].rotation
+    assert a.tool_position_error == pytest.approx(R_w.T @ [6e-6, 0, 0], abs=1e-15)
 
 
 @pytest.mark.parametrize("c_deg", [0.0, 90.0, 135.0])

@@ -216,3 +216,12 @@ def test_options_errors_name_the_option(mill):
         ua.load_machine(mill, axis_letters={"j1": "B"})
     with pytest.raises(ua.MachineOptionError, match=r"load_machine\(motions=...\).*'EQ1'"):
         ua.load_machine(mill, motions={"j1": {"EQ1": 1}})
+
+
+def test_cost_of_assembly_joints_and_unknown_joint():
+    machine = ua.load_machine(urdf("head_table_5axis"))
+    cost = machine.cost_parameters("tool_holder")
+    assert (cost.a, cost.b_length, cost.b_angle) == pytest.approx((1.0, 2e-6, 10e-6))
+    with pytest.raises(ua.JointNotFound, match="'spindle_nose' is not a unit or assembly joint"):
+        machine.cost_parameters("spindle_nose")
+    assert ua.load_machine(urdf("hmc_4axis")).cost_parameters("X") is None

@@ -229,8 +229,19 @@ class Machine:
         raise ParameterNotFound(name, [p.name for p in self.parameters])
 
     def cost_parameters(self, joint: str) -> CostParameters | None:
-        """The cost parameters ``a exp(-x / b)`` of a unit from the sidecar, or None."""
-        self.unit(joint)
+        """The cost parameters ``a exp(-x / b)`` of a unit (or assembly joint), or None.
+
+        From the sidecar's ``[cost.<joint>]`` over ``[cost.default]``; a parameter's cost
+        parameters are those of its ``.unit``.
+
+        Raises:
+            JointNotFound: ``joint`` is neither a unit nor an assembly joint.
+        """
+        if joint not in self._units_by_name and joint not in {
+            a.name for a in self.assembly_joints
+        }:
+            valid = list(self._units_by_name) + [a.name for a in self.assembly_joints]
+            raise JointNotFound(joint, valid, f"{joint!r} is not a unit or assembly joint")
         return cost_parameters(self.description.cost, joint)
 
     @property
