@@ -157,7 +157,11 @@ def test_axis_letters_from_the_sidecar(mill):
             r"\[cost.default.b\]: .*is an angle but a length is expected",
         ),
         ("[cost.default]\na = -1\n", ua.SidecarError, r"a must be a positive number"),
-        ("[cost.j5]\na = 1\n", ua.SidecarError, r"\[cost.j5\]: 'j5' is not a unit"),
+        (
+            "[cost.j5]\na = 1\n",
+            ua.SidecarError,
+            r"\[cost.j5\]: 'j5' is not a unit of the machine; give 'default', a unit \(j1",
+        ),
         (
             "[fma.F]\nM = ['j1', 'spindle']\n",
             ua.SidecarError,

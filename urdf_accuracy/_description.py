@@ -205,12 +205,12 @@ def describe(
             table_files[joint] = path
     cost = dict(sidecar.cost) if sidecar else {}
     for joint in cost:
-        if joint != "default" and joint not in movable:
+        if joint != "default" and joint not in movable and joint not in fixed:
             raise _option_error(
                 side,
                 side or "cost",
-                f"{joint!r} is not a unit of the machine; give 'default' or one "
-                f"of {', '.join(movable)}",
+                f"{joint!r} is not a unit of the machine; give 'default', a unit "
+                f"({', '.join(movable)}) or a fixed joint",
                 f"cost.{joint}",
             )
     fma = sidecar.fma if sidecar else ()
