@@ -57,8 +57,15 @@ class ErrorAnalysis:
             and self.unit_screws == other.unit_screws
             and all(
                 np.array_equal(getattr(self, f), getattr(other, f))
-                for f in ("errors", "twist", "first_order", "tool_position",
-                          "tool_position_error", "unit_twists", "jacobian")
+                for f in (
+                    "errors",
+                    "twist",
+                    "first_order",
+                    "tool_position",
+                    "tool_position_error",
+                    "unit_twists",
+                    "jacobian",
+                )
             )
         )
 
@@ -89,7 +96,10 @@ class ErrorAnalysis:
         return {
             "positions": self.positions,
             "twist": {"linear": _l(self.twist[:3]), "angular": _l(self.twist[3:])},
-            "first_order": {"linear": _l(self.first_order[:3]), "angular": _l(self.first_order[3:])},
+            "first_order": {
+                "linear": _l(self.first_order[:3]),
+                "angular": _l(self.first_order[3:]),
+            },
             "screw": self.screw.to_dict(),
             "tool_position": _l(self.tool_position),
             "tool_position_error": _l(self.tool_position_error),
@@ -108,7 +118,9 @@ class ErrorAnalysis:
                         "angular": _l(self.unit_twists[i, 3:]),
                     },
                 }
-                for i, (name, screw) in enumerate(zip(self.unit_names, self.unit_screws, strict=True))
+                for i, (name, screw) in enumerate(
+                    zip(self.unit_names, self.unit_screws, strict=True)
+                )
             ],
         }
 
@@ -141,9 +153,7 @@ def analyze_errors(
     twist = np.asarray(pin.log6(actual * nominal.inverse()).vector).copy()
     J = error_jacobian(machine, config)
     blocks = eps.reshape(machine.n_units, 6)
-    unit_twists = np.stack(
-        [J[:, 6 * i : 6 * i + 6] @ blocks[i] for i in range(machine.n_units)]
-    )
+    unit_twists = np.stack([J[:, 6 * i : 6 * i + 6] @ blocks[i] for i in range(machine.n_units)])
     return ErrorAnalysis(
         positions=positions,
         errors=eps,
@@ -157,4 +167,3 @@ def analyze_errors(
         unit_twists=unit_twists,
         jacobian=J,
     )
-

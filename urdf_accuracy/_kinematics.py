@@ -33,9 +33,7 @@ def _q(machine: Machine, q: np.ndarray | Mapping[str, object] | None) -> np.ndar
     return q
 
 
-def tool_placement(
-    machine: Machine, q: np.ndarray | Mapping[str, object] | None = None
-) -> pin.SE3:
+def tool_placement(machine: Machine, q: np.ndarray | Mapping[str, object] | None = None) -> pin.SE3:
     """Nominal placement of the tool frame in the workpiece frame, ``T_wt(q)``.
 
     Args:
@@ -112,13 +110,15 @@ def error_jacobian(
     for unit in machine.units:
         sign = _SIGN[unit.chain]
         if sign:
-            J[:, 6 * unit.index : 6 * unit.index + 6] = sign * workpiece.actInv(
-                data.oMi[unit.joint_id]
-            ).action
+            J[:, 6 * unit.index : 6 * unit.index + 6] = (
+                sign * workpiece.actInv(data.oMi[unit.joint_id]).action
+            )
     return J
 
 
-def error_jacobians(machine: Machine, poses: Sequence[np.ndarray | Mapping[str, object]]) -> np.ndarray:
+def error_jacobians(
+    machine: Machine, poses: Sequence[np.ndarray | Mapping[str, object]]
+) -> np.ndarray:
     """Error Jacobians at many poses, shape (P, 6, 6n); see :func:`error_jacobian`."""
     return np.stack([error_jacobian(machine, q) for q in poses])
 

@@ -266,7 +266,7 @@ class Machine:
         return out
 
     def random_positions(self, rng: np.random.Generator, n: int) -> list[dict[str, float]]:
-        """n joint positions drawn uniformly within the limits (continuous joints: a turn)."""
+        """N joint positions drawn uniformly within the limits (continuous joints: a turn)."""
         draws = []
         for _ in range(n):
             pose = {}
@@ -297,7 +297,9 @@ def _build_units(
     data = model.createData()
     pin.forwardKinematics(model, data, pin.neutral(model))
     names = list(model.names)
-    movable = [j for j in range(1, model.njoints) if tree.joints.get(names[j], ("",))[0] in MOVABLE_TYPES]
+    movable = [
+        j for j in range(1, model.njoints) if tree.joints.get(names[j], ("",))[0] in MOVABLE_TYPES
+    ]
     # ISO 841 letters from the axis direction in the root frame at the neutral pose.
     letters: dict[int, str | None] = {}
     for j in movable:
@@ -319,9 +321,12 @@ def _build_units(
             parent = model.parents[parent]
         on_tool, on_workpiece = j in tool_support, j in workpiece_support
         chain: Chain = (
-            "common" if on_tool and on_workpiece
-            else "tool" if on_tool
-            else "workpiece" if on_workpiece
+            "common"
+            if on_tool and on_workpiece
+            else "tool"
+            if on_tool
+            else "workpiece"
+            if on_workpiece
             else "none"
         )
         letter = letters[j] if letters[j] and counts[letters[j]] == 1 else None
@@ -416,7 +421,10 @@ def load_machine(
     meshes = check_meshes(tree, dirs)
     try:
         model = pin.buildModelFromXML(tree.text, mimic=True)
-    except (RuntimeError, ValueError) as exc:  # pragma: no cover - read_urdf catches the known cases
+    except (
+        RuntimeError,
+        ValueError,
+    ) as exc:  # pragma: no cover - read_urdf catches the known cases
         raise UrdfStructureError(str(tree.path), f"Pinocchio cannot build a model: {exc}") from None
     _check_yourdfpy(tree)
     frames = list(tree.links) + list(tree.joints)

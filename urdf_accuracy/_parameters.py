@@ -136,8 +136,9 @@ def error_vector(
         array = np.asarray(errors, dtype=float)
         if array.size != n:
             raise QuantityError(
-                errors, f"an error array must have {n} values (6 per unit), got shape "
-                f"{array.shape}", source
+                errors,
+                f"an error array must have {n} values (6 per unit), got shape {array.shape}",
+                source,
             )
         if not np.all(np.isfinite(array)):
             raise QuantityError(errors, "the error array holds NaN or infinite values", source)
@@ -157,8 +158,9 @@ def error_vector(
         parameter, sign = by_name[name]
         if parameter.index in seen:
             raise QuantityError(
-                value, f"{name!r} and {seen[parameter.index]!r} are the same parameter; give it "
-                "once", source
+                value,
+                f"{name!r} and {seen[parameter.index]!r} are the same parameter; give it once",
+                source,
             )
         seen[parameter.index] = name
         label = f"{source}: {name}" if source else name
@@ -200,9 +202,7 @@ def read_errors_file(path: str | os.PathLike) -> dict[str, object]:
                 break
             continue
         if not isinstance(content, dict):
-            raise ErrorsFileError(
-                str(path), "must hold a table mapping parameter names to values"
-            )
+            raise ErrorsFileError(str(path), "must hold a table mapping parameter names to values")
         return content
     raise ErrorsFileError(str(path), "cannot be read " + "; ".join(problems))
 
@@ -216,4 +216,3 @@ def errors_table(machine: Machine, errors: np.ndarray) -> dict[str, float]:
     """``{<joint>.<component>: value in SI}`` of an error vector."""
     values = np.asarray(errors, dtype=float).reshape(-1)
     return {p.name: float(values[p.index]) for p in machine.parameters}
-

@@ -154,8 +154,9 @@ def screw_from_twist(twist: np.ndarray) -> ErrorScrew:
 
 
 def twist_from_screw(screw: ErrorScrew) -> np.ndarray:
-    """The twist ``(v, w)`` (linear first, shape (6,)) of a screw: the inverse of
-    :func:`screw_from_twist`, ``w = m s`` and ``v = m (r x s + h s)``.
+    """The twist ``(v, w)`` (linear first, shape (6,)) of a screw.
+
+    The inverse of :func:`screw_from_twist`: ``w = m s`` and ``v = m (r x s + h s)``.
     """
     if screw.is_zero:
         return np.zeros(6)

@@ -75,8 +75,9 @@ def parse_quantity(value: object, kind: Kind, name: str | None = None) -> float:
             if value.strip().lower() in {"nan", "inf", "+inf", "-inf", "infinity"}:
                 raise QuantityError(value, f"{value!r} is not a finite value", name)
             raise QuantityError(
-                value, f"cannot read {value!r} as a {kind}; write a number and a unit, "
-                f"{_examples(kind)}", name
+                value,
+                f"cannot read {value!r} as a {kind}; write a number and a unit, {_examples(kind)}",
+                name,
             )
         number, unit = float(match.group(1)), match.group(2)
         if not unit:
@@ -89,13 +90,17 @@ def parse_quantity(value: object, kind: Kind, name: str | None = None) -> float:
         if unit not in units:
             other = "angle" if kind == "length" else "length"
             if unit in _UNITS[other]:
+                article = {"length": "a length", "angle": "an angle"}
                 raise QuantityError(
-                    value, f"{value!r} is an {other} but a {kind} is expected; valid units: "
-                    f"{', '.join(units)}", name
+                    value,
+                    f"{value!r} is {article[other]} but {article[kind]} is expected; "
+                    f"valid units: {', '.join(units)}",
+                    name,
                 )
             raise QuantityError(
-                value, f"unknown unit {unit!r} in {value!r}; valid {kind} units: "
-                f"{', '.join(units)}", name
+                value,
+                f"unknown unit {unit!r} in {value!r}; valid {kind} units: {', '.join(units)}",
+                name,
             )
         number *= units[unit]
     if not math.isfinite(number):

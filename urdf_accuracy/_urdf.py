@@ -13,7 +13,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from .exceptions import MachineFileError, MachineFileNotFound, MeshNotFoundWarning, UrdfStructureError
+from .exceptions import (
+    MachineFileError,
+    MachineFileNotFound,
+    MeshNotFoundWarning,
+    UrdfStructureError,
+)
 
 MOVABLE_TYPES = ("prismatic", "revolute", "continuous")
 SUPPORTED_TYPES = (*MOVABLE_TYPES, "fixed")
@@ -127,7 +132,9 @@ def read_urdf(path: str | os.PathLike) -> UrdfTree:
         child = child_el.get("link") if child_el is not None else None
         for role, link in (("parent", parent), ("child", child)):
             if not link:
-                raise UrdfStructureError(str(path), f"joint {name!r} has no <{role} link=...>", name)
+                raise UrdfStructureError(
+                    str(path), f"joint {name!r} has no <{role} link=...>", name
+                )
             if link not in links:
                 raise UrdfStructureError(
                     str(path), f"joint {name!r}: {role} link {link!r} is not defined", name
@@ -247,7 +254,9 @@ def check_meshes(tree: UrdfTree, package_dirs: Sequence[Path]) -> dict[str, Path
     }
     missing = [name for name, where in found.items() if where is None]
     if missing:
-        shown = ", ".join(missing[:5]) + (f", ... ({len(missing) - 5} more)" if len(missing) > 5 else "")
+        shown = ", ".join(missing[:5]) + (
+            f", ... ({len(missing) - 5} more)" if len(missing) > 5 else ""
+        )
         warnings.warn(
             f"{tree.path}: {len(missing)} mesh file(s) not found: {shown}. The kinematics load "
             "regardless; pass package_dirs (command line: --package-dir) to find them.",

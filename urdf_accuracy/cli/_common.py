@@ -19,11 +19,15 @@ def add_machine_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("urdf", metavar="URDF", help="the machine's URDF file")
     parser.add_argument("--tool", metavar="FRAME", help="tool frame (default: found in the URDF)")
     parser.add_argument(
-        "--workpiece", metavar="FRAME", help="workpiece frame (default: a frame named like "
-        "workpiece/part, else the root link)"
+        "--workpiece",
+        metavar="FRAME",
+        help="workpiece frame (default: a frame named like workpiece/part, else the root link)",
     )
     parser.add_argument(
-        "--package-dir", metavar="DIR", action="append", default=[],
+        "--package-dir",
+        metavar="DIR",
+        action="append",
+        default=[],
         help="folder where package:// meshes are found (repeatable)",
     )
 
@@ -31,7 +35,10 @@ def add_machine_arguments(parser: argparse.ArgumentParser) -> None:
 def add_pose_argument(parser: argparse.ArgumentParser) -> None:
     """``--q JOINT=VALUE`` pairs."""
     parser.add_argument(
-        "--q", metavar="JOINT=VALUE", action="append", default=[],
+        "--q",
+        metavar="JOINT=VALUE",
+        action="append",
+        default=[],
         help="joint position, with a unit (X=100mm, A3=30deg) or SI; repeatable; "
         "joints not given are at 0 (within their limits)",
     )
@@ -83,7 +90,9 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
     """A plain text table, columns left-aligned."""
     cells = [[str(h) for h in headers]] + [[str(c) for c in row] for row in rows]
     widths = [max(len(row[i]) for row in cells) for i in range(len(headers))]
-    lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip() for row in cells]
+    lines = [
+        "  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip() for row in cells
+    ]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)
 

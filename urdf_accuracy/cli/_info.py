@@ -12,7 +12,8 @@ from ._common import add_machine_arguments, machine_from_args, print_json, table
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the subcommand."""
     parser = subparsers.add_parser(
-        "info", help="list the meta-action units and error parameters",
+        "info",
+        help="list the meta-action units and error parameters",
         description="List the machine's meta-action units (movable joints), their chains and "
         "their error parameters.",
     )
@@ -64,22 +65,42 @@ def run(args: argparse.Namespace) -> int:
         print_json(info_dict(machine))
         return 0
     print(f"Machine {machine.name!r} ({machine.path})")
-    print(f"  tool frame: {machine.tool}    workpiece frame: {machine.workpiece}    "
-          f"root (bed): {machine.root}")
+    print(
+        f"  tool frame: {machine.tool}    workpiece frame: {machine.workpiece}    "
+        f"root (bed): {machine.root}"
+    )
     print(f"\nMeta-action units ({machine.n_units}):")
     rows = [
-        [u.index + 1, u.name, u.kind, vector(u.axis, 1.0, 3), u.axis_letter or "-",
-         u.parent or "-", u.chain, _limits(u)]
+        [
+            u.index + 1,
+            u.name,
+            u.kind,
+            vector(u.axis, 1.0, 3),
+            u.axis_letter or "-",
+            u.parent or "-",
+            u.chain,
+            _limits(u),
+        ]
         for u in machine.units
     ]
-    print(table(["#", "unit", "kind", "axis (unit frame)", "ISO axis", "parent", "chain",
-                 "travel"], rows))
-    print(f"\nError parameters ({len(machine.parameters)}; each a displacement of the unit's "
-          "frame after its motion, in that frame):")
+    print(
+        table(
+            ["#", "unit", "kind", "axis (unit frame)", "ISO axis", "parent", "chain", "travel"],
+            rows,
+        )
+    )
+    print(
+        f"\nError parameters ({len(machine.parameters)}; each a displacement of the unit's "
+        "frame after its motion, in that frame):"
+    )
     rows = [
-        [p.name, p.iso_name or "-", p.si_unit,
-         ("translation along " if p.kind == "length" else "rotation about ")
-         + "xyz"[COMPONENTS.index(p.component) % 3]]
+        [
+            p.name,
+            p.iso_name or "-",
+            p.si_unit,
+            ("translation along " if p.kind == "length" else "rotation about ")
+            + "xyz"[COMPONENTS.index(p.component) % 3],
+        ]
         for p in machine.parameters
     ]
     print(table(["parameter", "ISO 230-1", "unit", "meaning"], rows))

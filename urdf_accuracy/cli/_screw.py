@@ -25,13 +25,16 @@ UM, URAD = 1e-6, 1e-6
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the subcommand."""
     parser = subparsers.add_parser(
-        "screw", help="error twist and error screw of the tool for given joint errors",
+        "screw",
+        help="error twist and error screw of the tool for given joint errors",
         description="Compute the error twist of the tool relative to the workpiece, exactly "
         "and to first order, and its error screw, for the joint errors in FILE.",
     )
     add_machine_arguments(parser)
     parser.add_argument(
-        "--errors", metavar="FILE", required=True,
+        "--errors",
+        metavar="FILE",
+        required=True,
         help="JSON or TOML mapping parameter names (X.dy, or ISO 230-1 names like EYX) to "
         "values with units ('1.54um', '0.00151rad', '2arcsec'); a bare number is SI",
     )
@@ -60,17 +63,24 @@ def report(machine: Machine, a: ErrorAnalysis) -> str:
     lines = [
         f"Machine {machine.name!r}: tool {machine.tool!r} relative to workpiece "
         f"{machine.workpiece!r}, in workpiece coordinates",
-        "Pose: " + (", ".join(
-            f"{n}={v * 1e3:g} mm" if machine.unit(n).is_linear else f"{n}={np.degrees(v):g} deg"
-            for n, v in a.positions.items()
-        ) or "-"),
+        "Pose: "
+        + (
+            ", ".join(
+                f"{n}={v * 1e3:g} mm" if machine.unit(n).is_linear else f"{n}={np.degrees(v):g} deg"
+                for n, v in a.positions.items()
+            )
+            or "-"
+        ),
         "",
         table(
             ["error twist", "linear v (um)", "angular w (urad)"],
             [
                 ["exact log6(D)", vector(a.twist[:3], UM), vector(a.twist[3:], URAD)],
-                ["first order J(q) eps", vector(a.first_order[:3], UM),
-                 vector(a.first_order[3:], URAD)],
+                [
+                    "first order J(q) eps",
+                    vector(a.first_order[:3], UM),
+                    vector(a.first_order[3:], URAD),
+                ],
             ],
         ),
         "",
@@ -105,13 +115,15 @@ def report(machine: Machine, a: ErrorAnalysis) -> str:
     ]
     rows = []
     for name, us in zip(a.unit_names, a.unit_screws, strict=True):
-        rows.append([
-            name,
-            f"{us.axial_translation * 1e3:.5f}",
-            f"{us.axial_translation / UM:.4g}",
-            f"{us.rotation / URAD:.4g}",
-            "inf" if us.is_translation else f"{us.pitch * 1e3:.4g}",
-            machine.unit(name).chain,
-        ])
+        rows.append(
+            [
+                name,
+                f"{us.axial_translation * 1e3:.5f}",
+                f"{us.axial_translation / UM:.4g}",
+                f"{us.rotation / URAD:.4g}",
+                "inf" if us.is_translation else f"{us.pitch * 1e3:.4g}",
+                machine.unit(name).chain,
+            ]
+        )
     lines.append(table(["unit", "e (mm)", "e (um)", "|w| (urad)", "pitch (mm/rad)", "chain"], rows))
     return "\n".join(lines)

@@ -1,0 +1,59 @@
+import math
+
+import pytest
+
+from urdf_accuracy import QuantityError, format_quantity, parse_quantity
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "si"),
+    [
+        ("5um", "length", 5e-6),
+        ("5 µm", "length", 5e-6),
+        ("0.005mm", "length", 5e-6),
+        ("1e-6m", "length", 1e-6),
+        ("-3nm", "length", -3e-9),
+        ("2arcsec", "angle", 2 * math.pi / 648000),
+        ("1e-5rad", "angle", 1e-5),
+        ("0.5deg", "angle", math.radians(0.5)),
+        ("3urad", "angle", 3e-6),
+        ("1arcmin", "angle", math.pi / 10800),
+        (2.5e-6, "length", 2.5e-6),
+        (7, "angle", 7.0),
+    ],
+)
+def test_parse(text, kind, si):
+    assert parse_quantity(text, kind) == pytest.approx(si, rel=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("value", "kind", "match"),
+    [
+        ("0.005", "length", "has no unit"),
+        ("5uu", "length", "unknown unit 'uu'.*valid length units: m, cm, mm"),
+        ("5um", "angle", "is a length but an angle is expected"),
+        ("2arcsec", "length", "is an angle but a length is expected"),
+        ("nan", "length", "not a finite value"),
+        ("inf", "angle", "not a finite value"),
+        (float("nan"), "length", "not a finite value"),
+        (float("inf"), "angle", "not a finite value"),
+        ("five um", "length", "cannot read"),
+        (True, "length", "expected a number"),
+        (None, "angle", "expected a number"),
+    ],
+)
+def test_bad_values(value, kind, match):
+    with pytest.raises(QuantityError, match=match):
+        parse_quantity(value, kind, name="X.dx")
+
+
+def test_error_names_the_parameter():
+    with pytest.raises(QuantityError, match=r"^X\.dx: "):
+        parse_quantity("1", "length", name="X.dx")
+
+
+def test_format():
+    assert format_quantity(3.38e-6, "length") == "3.38 um"
+    assert format_quantity(0.0012, "length") == "1.2 mm"
+    assert format_quantity(4.583e-3, "angle") == "4.583 mrad"
+    assert format_quantity(math.inf, "length") == "inf"
