@@ -6,6 +6,7 @@ first order, and maps an accuracy target onto the units' errors.
 """
 
 from ._analysis import ErrorAnalysis, analyze_errors
+from ._batch import ToolErrors, exp6_batch, tool_errors_exact
 from ._kinematics import (
     error_jacobian,
     error_jacobians,
@@ -39,13 +40,27 @@ from .exceptions import (
     UrdfAccuracyWarning,
     UrdfStructureError,
 )
+from .workspace import (
+    Contributions,
+    ErrorMap,
+    MonteCarloResult,
+    contribution_ranking,
+    error_map,
+    grid_poses,
+    monte_carlo_check,
+    read_allocation,
+    sample_poses,
+    worst_case_errors,
+)
 
 __version__ = "0.1.0"
 
 __all__ = [
     "COMPONENTS",
     "AmbiguousFrame",
+    "Contributions",
     "ErrorAnalysis",
+    "ErrorMap",
     "ErrorParameter",
     "ErrorScrew",
     "ErrorsFileError",
@@ -56,25 +71,36 @@ __all__ = [
     "MachineFileNotFound",
     "MeshNotFoundWarning",
     "MetaActionUnit",
+    "MonteCarloResult",
     "ParameterNotFound",
     "QuantityError",
+    "ToolErrors",
     "UrdfAccuracyError",
     "UrdfAccuracyWarning",
     "UrdfStructureError",
     "analyze_errors",
+    "contribution_ranking",
     "error_jacobian",
     "error_jacobians",
+    "error_map",
     "error_twist",
     "error_vector",
     "errors_table",
+    "exp6_batch",
     "format_quantity",
+    "grid_poses",
     "load_errors",
     "load_machine",
+    "monte_carlo_check",
     "parse_quantity",
     "perturbed_tool_placement",
+    "read_allocation",
     "read_errors_file",
+    "sample_poses",
     "screw_from_twist",
+    "tool_errors_exact",
     "tool_placement",
     "tool_point_jacobian",
     "twist_from_screw",
+    "worst_case_errors",
 ]

@@ -1,0 +1,149 @@
+"""Error maps, contribution ranking and the Monte Carlo check."""
+
+import itertools
+import json
+
+import numpy as np
+import pytest
+from conftest import VMC, joint, links, write_urdf
+
+import urdf_accuracy as ua
+from urdf_accuracy.cli import main
+
+TOL = np.tile([2e-6, 1.5e-6, 1e-6, 4e-6, 3e-6, 2e-6], 3)  # m and rad, per unit of the VMC
+
+
+def test_worst_case_against_brute_force_vertices(rng):
+    # A small box: 2 units x 3 components -> 2^6 vertices, first-order tool error at each.
+    body = links("bed", "a", "b", "tool") + joint("X", "prismatic", "bed", "a") + joint(
+        "R", "revolute", "a", "b", axis="0 0 1", xyz="0.2 0 0.1"
+    ) + joint("t", "fixed", "b", "tool", xyz="0.3 0.05 -0.1")
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        m = ua.load_machine(write_urdf(Path(tmp), body))
+    active = [0, 4, 5, 6, 8, 11]  # X.dx X.db X.dg R.dx R.dz R.dg
+    t = np.zeros(12)
+    t[active] = rng.uniform(1e-6, 5e-6, 6)
+    poses = m.random_positions(rng, 4)
+    worst = ua.worst_case_errors(m, t, poses)
+    for i, pose in enumerate(poses):
+        q = m.configuration(pose)
+        Jp = ua.tool_point_jacobian(ua.error_jacobian(m, q), ua.tool_placement(m, q).translation)
+        best = np.zeros(3)
+        for signs in itertools.product((-1, 1), repeat=6):
+            eps = np.zeros(12)
+            eps[active] = np.array(signs) * t[active]
+            best = np.maximum(best, np.abs(Jp @ eps))
+        np.testing.assert_allclose(worst[i], best, rtol=1e-12)
+
+
+def test_error_map_given_errors_is_exact(vmc):
+    poses = ua.grid_poses(vmc, 3)
+    assert len(poses) == 27
+    result = ua.error_map(vmc, poses, errors={"X.dg": "10arcsec", "Z.da": "1e-5rad"})
+    for pose, e in zip(poses, result.errors, strict=True):
+        actual = ua.perturbed_tool_placement(vmc, ua.error_vector(vmc, {"X.dg": "10arcsec", "Z.da": "1e-5rad"}), pose)
+        np.testing.assert_allclose(e, actual.translation - ua.tool_placement(vmc, pose).translation, atol=1e-15)
+    assert result.max_magnitude == pytest.approx(result.magnitude.max())
+    assert result.worst_pose == poses[result.worst_index]
+    assert result.rms_magnitude <= result.max_magnitude
+
+
+def test_error_map_worst_case_is_the_accuracy(vmc):
+    poses = ua.sample_poses(vmc, 64, seed=3)
+    assert poses[0] == {"X": -0.4, "Y": -0.25, "Z": 0.0}  # corners first
+    result = ua.error_map(vmc, poses, tolerances=TOL)
+    # the worst axis over the poses is the worst case sum_k |J_ik| t_k
+    assert result.worst_axis.max() == pytest.approx(ua.worst_case_errors(vmc, TOL, poses).max())
+
+
+def test_contributions_sum_to_totals(vmc):
+    poses = ua.sample_poses(vmc, 50)
+    c = ua.contribution_ranking(vmc, TOL, poses)
+    worst = ua.worst_case_errors(vmc, TOL, poses)
+    assert c.worst_case.sum() == pytest.approx(worst.max(), rel=1e-12)
+    assert c.workspace_worst_case.sum() == pytest.approx(worst.max(axis=1).mean(), rel=1e-12)
+    q = vmc.configuration(c.worst_pose)
+    Jp = ua.tool_point_jacobian(ua.error_jacobian(vmc, q), ua.tool_placement(vmc, q).translation)
+    row = Jp["xyz".index(c.worst_axis)] * TOL
+    assert c.rss.sum() == pytest.approx(np.sqrt((row**2).sum()), rel=1e-12)
+    assert sum(c.by_unit(c.worst_case).values()) == pytest.approx(c.worst_case.sum())
+    ranked = c.ranking()
+    assert ranked[0][1] == max(c.worst_case) and ranked == sorted(ranked, key=lambda r: -r[1])
+
+
+def test_monte_carlo_yield(vmc):
+    poses = ua.sample_poses(vmc, 20)
+    worst = ua.worst_case_errors(vmc, TOL, poses).max()
+    target = 1.01 * worst  # the allocation meets the target with 1 % to spare
+    ok = ua.monte_carlo_check(vmc, TOL, poses, target, samples=500, seed=1)
+    assert ok.yield_ == 1.0
+    assert ok.confidence_interval[0] > 0.999
+    assert ok.first_order_worst_case == pytest.approx(worst)
+    assert ok.percentiles["max"] <= worst * 1.001
+    assert ok.rss_estimate < worst
+    loose = ua.monte_carlo_check(vmc, 3 * TOL, poses, target, samples=500, seed=1)
+    assert loose.yield_ < 0.9
+    normal = ua.monte_carlo_check(vmc, TOL, poses, target, samples=500, distribution="normal", k=3, seed=1)
+    assert 0.99 < normal.yield_ <= 1.0
+    with pytest.raises(ua.UrdfAccuracyError, match="unknown distribution 'gauss'"):
+        ua.monte_carlo_check(vmc, TOL, poses, target, distribution="gauss")
+
+
+def _result_file(tmp_path, vmc, formulation="tolerance", scale=1.0, **extra):
+    values = {p.name: float(t) * scale for p, t in zip(vmc.parameters, TOL, strict=True)}
+    content = {"formulation": formulation, "settings": {"target": 2e-5}, "selected": {"variables": values}}
+    content.update(extra)
+    path = tmp_path / "map.json"
+    path.write_text(json.dumps(content))
+    return path
+
+
+def test_read_allocation_paper_units(tmp_path, vmc):
+    path = _result_file(tmp_path, vmc, formulation="paper", scale=1.0)
+    allocation = ua.read_allocation(vmc, path)
+    lengths = [p.index for p in vmc.parameters if p.kind == "length"]
+    np.testing.assert_allclose(allocation.tolerances[lengths], TOL[lengths] * 1e-3)
+    assert allocation.target == 2e-5
+
+
+def test_cli_errormap_and_check(tmp_path, vmc, capsys):
+    path = _result_file(tmp_path, vmc, poses=[{"X": 0.1, "Y": 0.0, "Z": 0.2}, {"X": -0.4, "Y": 0.25, "Z": 0.5}])
+    plot = tmp_path / "map.png"
+    assert main(["errormap", str(VMC), "--result", str(path), "--plot", str(plot), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["points"]) == 2 and plot.stat().st_size > 10_000
+    expected = ua.worst_case_errors(vmc, TOL, [{"X": 0.1, "Y": 0.0, "Z": 0.2}, {"X": -0.4, "Y": 0.25, "Z": 0.5}])
+    assert out["max"]["x"] == pytest.approx(expected[:, 0].max())
+    assert main(["check", str(VMC), "--result", str(path), "--samples", "200", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["yield"] == 1.0 and out["target"] == 2e-5 and out["poses"] == 2
+    assert main(["check", str(VMC), "--result", str(path), "--samples", "200", "--target", "1um"]) == 0
+    text = capsys.readouterr().out
+    assert "Yield within target" in text and "(um)" in text
+
+
+@pytest.mark.parametrize(
+    ("argv", "match"),
+    [
+        (["check", str(VMC), "--result", "nothing.json"], "nothing.json: no such file"),
+        (["check", str(VMC), "--result", "{path}", "--target", "5"], "has no unit"),
+        (["errormap", str(VMC), "--errors", "{errors}", "--grid", "1"], "at least 2 positions"),
+    ],
+)
+def test_cli_bad_input(tmp_path, vmc, capsys, argv, match):
+    path = _result_file(tmp_path, vmc)
+    errors = tmp_path / "e.toml"
+    errors.write_text('"X.dx" = "1um"\n')
+    argv = [a.format(path=path, errors=errors) for a in argv]
+    assert main(argv) == 2
+    assert match in capsys.readouterr().err
+
+
+def test_allocation_with_unknown_parameter(tmp_path, vmc):
+    path = tmp_path / "map.json"
+    path.write_text(json.dumps({"formulation": "tolerance", "selected": {"variables": {"Q.dx": 1e-6}}}))
+    with pytest.raises(ua.ParameterNotFound, match="map.json: unknown error parameter 'Q.dx'"):
+        ua.read_allocation(vmc, path)

@@ -1,0 +1,169 @@
+"""Exact tool errors for many error samples at once, in numpy.
+
+The exact perturbed tool placement is a product of small rigid displacements along the chains.
+Inserting ``exp6(delta)`` at a frame P of a chain equals left-multiplying its downstream part by
+``exp6(Ad(P) delta)`` in the frame of reference; in workpiece coordinates, with
+``xi_k = Ad(wP_k) delta_k`` (a block of the error Jacobian up to its sign),
+
+    D = H_w^-1 H_t,   H = prod_k exp6(xi_k)   (sites of the chain, from the root outwards),
+
+and ``T_wt_actual = D T_wt``. Units common to both chains cancel exactly. This is the same
+displacement that :func:`urdf_accuracy.perturbed_tool_placement` computes with Pinocchio, for
+a whole batch of error vectors in a few array operations.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._kinematics import _q, error_jacobian, tool_placement
+from ._machine import Machine
+
+
+@dataclass(frozen=True, eq=False)
+class Site:
+    """A frame on a chain where errors act.
+
+    Attributes:
+        chain: ``"tool"`` or ``"workpiece"``.
+        columns: Indices of the error parameters acting there (into the error vector).
+    """
+
+    chain: str
+    columns: np.ndarray
+
+
+def perturbation_sites(machine: Machine) -> tuple[Site, ...]:
+    """The sites of the machine's errors, ordered from the root outwards along each chain."""
+    sites = []
+    for unit in machine.units:
+        if unit.chain in ("tool", "workpiece"):
+            columns = np.array([p.index for p in machine.parameters if p.unit == unit.name])
+            sites.append(Site(unit.chain, columns))
+    return tuple(sites)
+
+
+def exp6_batch(twists: np.ndarray) -> np.ndarray:
+    """SE(3) exponentials of twists ``(v, w)`` (linear first), shape (..., 6) -> (..., 4, 4)."""
+    v, w = twists[..., :3], twists[..., 3:]
+    theta2 = np.sum(w * w, axis=-1)
+    theta = np.sqrt(theta2)
+    small = theta < 1e-3
+    safe = np.where(small, 1.0, theta)
+    # sin(t)/t, (1 - cos t)/t^2, (t - sin t)/t^3 with series where t is small
+    a = np.where(small, 1 - theta2 / 6 + theta2**2 / 120, np.sin(safe) / safe)
+    b = np.where(small, 0.5 - theta2 / 24 + theta2**2 / 720, (1 - np.cos(safe)) / safe**2)
+    c = np.where(small, 1 / 6 - theta2 / 120 + theta2**2 / 5040, (safe - np.sin(safe)) / safe**3)
+    W = np.zeros((*w.shape[:-1], 3, 3))
+    W[..., 0, 1], W[..., 0, 2] = -w[..., 2], w[..., 1]
+    W[..., 1, 0], W[..., 1, 2] = w[..., 2], -w[..., 0]
+    W[..., 2, 0], W[..., 2, 1] = -w[..., 1], w[..., 0]
+    W2 = W @ W
+    eye = np.eye(3)
+    out = np.zeros((*w.shape[:-1], 4, 4))
+    out[..., :3, :3] = eye + a[..., None, None] * W + b[..., None, None] * W2
+    V = eye + b[..., None, None] * W + c[..., None, None] * W2
+    out[..., :3, 3] = np.einsum("...ij,...j->...i", V, v)
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def _inverse_batch(T: np.ndarray) -> np.ndarray:
+    out = np.zeros_like(T)
+    R = np.swapaxes(T[..., :3, :3], -1, -2)
+    out[..., :3, :3] = R
+    out[..., :3, 3] = -np.einsum("...ij,...j->...i", R, T[..., :3, 3])
+    out[..., 3, 3] = 1.0
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class ToolErrors:
+    """Exact tool errors of S error samples at P poses.
+
+    Attributes:
+        position: Tool point position errors in workpiece coordinates (m), shape (P, S, 3).
+        orientation: Angles of the tool's orientation errors (rad), shape (P, S).
+    """
+
+    position: np.ndarray
+    orientation: np.ndarray
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, ToolErrors):
+            return NotImplemented
+        return np.array_equal(self.position, other.position) and np.array_equal(
+            self.orientation, other.orientation
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    @property
+    def worst_axis(self) -> np.ndarray:
+        """``max_i |dp_i|`` over the workpiece axes (m), shape (P, S)."""
+        return np.abs(self.position).max(axis=-1)
+
+    @property
+    def magnitude(self) -> np.ndarray:
+        """``|dp|`` (m), shape (P, S)."""
+        return np.linalg.norm(self.position, axis=-1)
+
+
+def displacements(machine: Machine, errors: np.ndarray, jacobian: np.ndarray) -> np.ndarray:
+    """The displacements D (shape (S, 4, 4)) of S error vectors (shape (S, n)) at one pose.
+
+    Args:
+        machine: The machine.
+        errors: Error vectors, SI, shape (S, n).
+        jacobian: The error Jacobian at the pose, shape (6, n).
+    """
+    errors = np.atleast_2d(errors)
+    H = {"tool": None, "workpiece": None}
+    sign = {"tool": 1.0, "workpiece": -1.0}
+    for site in perturbation_sites(machine):
+        xi = sign[site.chain] * errors[:, site.columns] @ jacobian[:, site.columns].T
+        E = exp6_batch(xi)
+        H[site.chain] = E if H[site.chain] is None else H[site.chain] @ E
+    eye = np.broadcast_to(np.eye(4), (errors.shape[0], 4, 4))
+    H_t = eye if H["tool"] is None else H["tool"]
+    H_w = eye if H["workpiece"] is None else H["workpiece"]
+    return _inverse_batch(H_w) @ H_t
+
+
+def tool_errors_exact(
+    machine: Machine,
+    errors: np.ndarray,
+    poses: Sequence[Mapping[str, object] | np.ndarray],
+) -> ToolErrors:
+    """Exact tool position and orientation errors of many error samples at many poses.
+
+    Args:
+        machine: The machine.
+        errors: Error vectors, SI, shape (S, n) (or (n,) for one), the same at every pose; or
+            shape (P, S, n), one set per pose.
+        poses: P joint positions (``{joint: value}``) or configuration vectors.
+
+    Returns:
+        The errors, shapes (P, S, 3) and (P, S).
+    """
+    errors = np.asarray(errors, dtype=float)
+    per_pose = errors.ndim == 3
+    if errors.ndim == 1:
+        errors = errors[None, :]
+    positions, angles = [], []
+    for index, pose in enumerate(poses):
+        q = _q(machine, pose)
+        J = error_jacobian(machine, q)
+        p = tool_placement(machine, q).translation
+        D = displacements(machine, errors[index] if per_pose else errors, J)
+        positions.append(np.einsum("sij,j->si", D[:, :3, :3], p) + D[:, :3, 3] - p)
+        trace = np.trace(D[:, :3, :3], axis1=1, axis2=2)
+        # the angle from the skew part is accurate for small rotations
+        skew = 0.5 * np.stack(
+            [D[:, 2, 1] - D[:, 1, 2], D[:, 0, 2] - D[:, 2, 0], D[:, 1, 0] - D[:, 0, 1]], axis=1
+        )
+        angles.append(np.arctan2(np.linalg.norm(skew, axis=1), 0.5 * (trace - 1.0)))
+    return ToolErrors(np.stack(positions), np.stack(angles))

@@ -1,0 +1,21 @@
+"""Analysis over the workspace: error maps, contribution ranking, Monte Carlo check, report."""
+
+from ._contributions import Contributions, contribution_ranking
+from ._errormap import ErrorMap, error_map
+from ._montecarlo import MonteCarloResult, monte_carlo_check
+from ._poses import grid_poses, sample_poses
+from ._tolerances import AllocationFile, read_allocation, worst_case_errors
+
+__all__ = [
+    "AllocationFile",
+    "Contributions",
+    "ErrorMap",
+    "MonteCarloResult",
+    "contribution_ranking",
+    "error_map",
+    "grid_poses",
+    "monte_carlo_check",
+    "read_allocation",
+    "sample_poses",
+    "worst_case_errors",
+]

@@ -1,0 +1,138 @@
+"""Which parameters and units take the most of the tool error budget."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._machine import Machine
+from ._tolerances import point_jacobians
+
+AXES = ("x", "y", "z")
+
+
+@dataclass(frozen=True, eq=False)
+class Contributions:
+    """Shares of the tool position error of an allocation, per parameter (m).
+
+    At the worst pose and axis (the largest first-order worst case), parameter k's share of
+    the worst case is ``|J_ik| t_k`` and of the RSS ``(J_ik t_k)^2 / RSS``; both sum to their
+    totals. Over the workspace the shares are the means over the poses, each at its own worst
+    axis, and sum to the mean worst case and mean RSS.
+
+    Attributes:
+        parameters: Parameter names, in vector order.
+        units: The unit of each parameter.
+        worst_pose: The worst pose; worst_axis its axis (``"x"``, ``"y"``, ``"z"``).
+        worst_case: Shares of the worst case at the worst pose (m), shape (n,).
+        rss: Shares of the RSS at the worst pose (m), shape (n,).
+        workspace_worst_case: Mean shares of the worst case over the poses (m), shape (n,).
+        workspace_rss: Mean shares of the RSS over the poses (m), shape (n,).
+    """
+
+    parameters: tuple[str, ...]
+    units: tuple[str, ...]
+    worst_pose: dict[str, float]
+    worst_axis: str
+    worst_case: np.ndarray
+    rss: np.ndarray
+    workspace_worst_case: np.ndarray
+    workspace_rss: np.ndarray
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Contributions):
+            return NotImplemented
+        return self.parameters == other.parameters and all(
+            np.array_equal(getattr(self, f), getattr(other, f))
+            for f in ("worst_case", "rss", "workspace_worst_case", "workspace_rss")
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def by_unit(self, shares: np.ndarray) -> dict[str, float]:
+        """Sum of shares per unit, in unit order."""
+        out: dict[str, float] = {}
+        for unit, share in zip(self.units, shares, strict=True):
+            out[unit] = out.get(unit, 0.0) + float(share)
+        return out
+
+    def ranking(self, shares: np.ndarray | None = None) -> list[tuple[str, float]]:
+        """Parameters sorted by their share, largest first (default: worst case, worst pose)."""
+        shares = self.worst_case if shares is None else shares
+        order = np.argsort(-shares, kind="stable")
+        return [(self.parameters[i], float(shares[i])) for i in order]
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready values (m)."""
+        fields = ("worst_case", "rss", "workspace_worst_case", "workspace_rss")
+        return {
+            "worst_pose": self.worst_pose,
+            "worst_axis": self.worst_axis,
+            "totals": {f: float(getattr(self, f).sum()) for f in fields},
+            "parameters": [
+                {"name": name, "unit": unit} | {f: float(getattr(self, f)[i]) for f in fields}
+                for i, (name, unit) in enumerate(zip(self.parameters, self.units, strict=True))
+            ],
+            "units": {f: self.by_unit(getattr(self, f)) for f in fields},
+        }
+
+    def plot(self, path: str, top: int = 20) -> None:
+        """Write a PNG bar chart of the largest shares (um) and of the units' shares."""
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        ranked = [r for r in self.ranking() if r[1] > 0][:top]
+        fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 5), gridspec_kw={"width_ratios": [3, 2]})
+        names = [n for n, _ in ranked][::-1]
+        index = {n: i for i, n in enumerate(self.parameters)}
+        ax1.barh(names, [self.worst_case[index[n]] * 1e6 for n in names], label="worst case")
+        ax1.barh(names, [self.rss[index[n]] * 1e6 for n in names], height=0.4, label="RSS")
+        ax1.set_xlabel(f"share of the tool error along {self.worst_axis} at the worst pose (um)")
+        ax1.set_title("What to tighten first")
+        ax1.legend()
+        units = self.by_unit(self.worst_case)
+        ax2.bar(list(units), [v * 1e6 for v in units.values()], label="worst pose")
+        ws = self.by_unit(self.workspace_worst_case)
+        ax2.bar(list(ws), [v * 1e6 for v in ws.values()], width=0.4, label="workspace mean")
+        ax2.set_ylabel("share of the worst case (um)")
+        ax2.set_title("Per meta-action unit")
+        ax2.legend()
+        fig.tight_layout()
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+
+
+def contribution_ranking(
+    machine: Machine, tolerances: np.ndarray, poses: Sequence[Mapping[str, object]]
+) -> Contributions:
+    """Each parameter's share of the tool position error of an allocation.
+
+    Args:
+        machine: The machine.
+        tolerances: Tolerances, SI, shape (n,).
+        poses: The poses of the workspace.
+    """
+    poses = [machine.positions(p) for p in poses]
+    t = np.asarray(tolerances, dtype=float)
+    terms = point_jacobians(machine, poses) * t  # (P, 3, n): J_ik t_k
+    worst = np.abs(terms).sum(axis=2)  # (P, 3)
+    axis_of_pose = worst.argmax(axis=1)
+    pick = terms[np.arange(len(poses)), axis_of_pose]  # (P, n)
+    wc = np.abs(pick)
+    rss_total = np.sqrt((pick**2).sum(axis=1, keepdims=True))
+    rss = np.divide(pick**2, rss_total, out=np.zeros_like(pick), where=rss_total > 0)
+    p = int(np.argmax(worst.max(axis=1)))
+    return Contributions(
+        parameters=tuple(machine.parameter_names),
+        units=tuple(par.unit for par in machine.parameters),
+        worst_pose=poses[p],
+        worst_axis=AXES[int(axis_of_pose[p])],
+        worst_case=wc[p],
+        rss=rss[p],
+        workspace_worst_case=wc.mean(axis=0),
+        workspace_rss=rss.mean(axis=0),
+    )

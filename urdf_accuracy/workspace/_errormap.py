@@ -1,0 +1,171 @@
+"""The tool position error over the workspace, for given errors or the worst case of tolerances."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from .._batch import tool_errors_exact
+from .._kinematics import tool_placement
+from .._machine import Machine
+from .._parameters import error_vector
+from ._tolerances import worst_case_errors
+
+AXES = ("x", "y", "z")
+
+
+@dataclass(frozen=True, eq=False)
+class ErrorMap:
+    """Tool position errors at the poses of a workspace.
+
+    Attributes:
+        kind: ``"errors"`` (exact errors of given values, signed) or ``"worst_case"``
+            (first-order worst case of tolerances per axis, non-negative).
+        poses: The poses, ``{joint: m or rad}``.
+        tool_positions: Nominal tool points in workpiece coordinates (m), shape (P, 3).
+        errors: Errors per workpiece axis (m), shape (P, 3).
+    """
+
+    kind: str
+    poses: tuple[dict[str, float], ...]
+    tool_positions: np.ndarray
+    errors: np.ndarray
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, ErrorMap):
+            return NotImplemented
+        return (
+            self.kind == other.kind
+            and self.poses == other.poses
+            and np.array_equal(self.errors, other.errors)
+            and np.array_equal(self.tool_positions, other.tool_positions)
+        )
+
+    __hash__ = None  # type: ignore[assignment]
+
+    @property
+    def magnitude(self) -> np.ndarray:
+        """``|dp|`` at each pose (m), shape (P,); for a worst case an upper bound of it."""
+        return np.linalg.norm(self.errors, axis=1)
+
+    @property
+    def worst_axis(self) -> np.ndarray:
+        """``max_i |dp_i|`` at each pose (m), shape (P,): the accuracy of the mapping."""
+        return np.abs(self.errors).max(axis=1)
+
+    @property
+    def max_per_axis(self) -> np.ndarray:
+        """Largest ``|dp_i|`` over the poses for each axis (m), shape (3,)."""
+        return np.abs(self.errors).max(axis=0)
+
+    @property
+    def rms_per_axis(self) -> np.ndarray:
+        """RMS of ``dp_i`` over the poses (m), shape (3,)."""
+        return np.sqrt(np.mean(self.errors**2, axis=0))
+
+    @property
+    def max_magnitude(self) -> float:
+        """Largest ``|dp|`` (m)."""
+        return float(self.magnitude.max())
+
+    @property
+    def rms_magnitude(self) -> float:
+        """RMS of ``|dp|`` (m)."""
+        return float(np.sqrt(np.mean(self.magnitude**2)))
+
+    @property
+    def worst_index(self) -> int:
+        """Index of the pose with the largest ``|dp|``."""
+        return int(np.argmax(self.magnitude))
+
+    @property
+    def worst_pose(self) -> dict[str, float]:
+        """The pose with the largest ``|dp|``."""
+        return self.poses[self.worst_index]
+
+    def to_dict(self) -> dict[str, object]:
+        """JSON-ready values (m)."""
+        return {
+            "kind": self.kind,
+            "max": {a: float(v) for a, v in zip(AXES, self.max_per_axis, strict=True)}
+            | {"magnitude": self.max_magnitude},
+            "rms": {a: float(v) for a, v in zip(AXES, self.rms_per_axis, strict=True)}
+            | {"magnitude": self.rms_magnitude},
+            "worst_pose": self.worst_pose,
+            "worst_error": [float(v) for v in self.errors[self.worst_index]],
+            "points": [
+                {
+                    "pose": pose,
+                    "tool_position": [float(v) for v in p],
+                    "error": [float(v) for v in e],
+                }
+                for pose, p, e in zip(self.poses, self.tool_positions, self.errors, strict=True)
+            ],
+        }
+
+    def plot(self, path: str) -> None:
+        """Write a PNG: the tool points coloured by ``|dp|`` (3D) and ``|dp_i|`` per axis."""
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        um = 1e6
+        fig = plt.figure(figsize=(12, 5))
+        ax = fig.add_subplot(1, 2, 1, projection="3d")
+        p = self.tool_positions * 1e3
+        label = "|dp| (um)" if self.kind == "errors" else "worst-case |dp| bound (um)"
+        points = ax.scatter(p[:, 0], p[:, 1], p[:, 2], c=self.magnitude * um, cmap="viridis", s=14)
+        fig.colorbar(points, ax=ax, shrink=0.7, label=label)
+        ax.set_xlabel("x (mm)")
+        ax.set_ylabel("y (mm)")
+        ax.set_zlabel("z (mm)")
+        ax.set_title("Tool position error over the workspace")
+        worst = self.tool_positions[self.worst_index] * 1e3
+        ax.scatter(*worst, color="red", s=60, marker="x", label="worst pose")
+        ax.legend(loc="upper left")
+        ax2 = fig.add_subplot(1, 2, 2)
+        order = np.argsort(self.magnitude)
+        for i, axis in enumerate(AXES):
+            ax2.plot(np.abs(self.errors[order, i]) * um, ".", ms=3, label=f"|dp_{axis}|")
+        ax2.plot(self.magnitude[order] * um, "k-", lw=1, label="|dp|")
+        ax2.set_xlabel("pose (sorted by |dp|)")
+        ax2.set_ylabel("error (um)")
+        ax2.set_title("Per workpiece axis")
+        ax2.legend()
+        fig.tight_layout()
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+
+
+def error_map(
+    machine: Machine,
+    poses: Sequence[Mapping[str, object]],
+    errors: Mapping[str, object] | np.ndarray | None = None,
+    tolerances: np.ndarray | None = None,
+) -> ErrorMap:
+    """The tool position error at each pose.
+
+    Give exactly one of ``errors`` (exact error of these values, signed, per workpiece axis)
+    or ``tolerances`` (first-order worst case over the box ``|eps_k| <= t_k``, per axis).
+
+    Args:
+        machine: The machine.
+        poses: Joint positions, e.g. from :func:`grid_poses` or :func:`sample_poses`.
+        errors: Named values or an error vector (SI).
+        tolerances: Tolerances, SI, shape (n,).
+    """
+    if (errors is None) == (tolerances is None):
+        raise ValueError("give exactly one of errors and tolerances")
+    poses = [machine.positions(p) for p in poses]
+    tool = np.stack([tool_placement(machine, p).translation for p in poses])
+    if errors is not None:
+        eps = error_vector(machine, errors)
+        values = tool_errors_exact(machine, eps, poses).position[:, 0, :]
+        kind = "errors"
+    else:
+        values = worst_case_errors(machine, tolerances, poses)
+        kind = "worst_case"
+    return ErrorMap(kind, tuple(poses), tool, values)

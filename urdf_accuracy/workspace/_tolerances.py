@@ -1,0 +1,116 @@
+"""Tolerances: reading an allocation (a mapping result), and their first-order worst case."""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .._kinematics import error_jacobian, tool_placement, tool_point_jacobian
+from .._machine import Machine
+from .._parameters import error_vector
+from ..exceptions import ErrorsFileError
+
+
+@dataclass(frozen=True, eq=False)
+class AllocationFile:
+    """An allocation read from a mapping result (``urdf-accuracy map --out x.json``).
+
+    Attributes:
+        path: The file.
+        formulation: ``"tolerance"`` or ``"paper"``.
+        tolerances: Tolerance of every error parameter, SI, shape (n,): ``|eps_k| <= t_k``.
+        poses: The poses of the mapping, if it has them.
+        target: The position accuracy target (m), if the result states it.
+        orientation_target: The orientation target (rad), if stated.
+    """
+
+    path: Path
+    formulation: str
+    tolerances: np.ndarray
+    poses: list[dict[str, float]] | None = None
+    target: float | None = None
+    orientation_target: float | None = None
+    settings: dict = field(default_factory=dict)
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, AllocationFile):
+            return NotImplemented
+        return self.path == other.path and np.array_equal(self.tolerances, other.tolerances)
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+def read_allocation(machine: Machine, path: str | os.PathLike) -> AllocationFile:
+    """Read the selected design of a mapping result as tolerances.
+
+    The ``tolerance`` formulation stores tolerances in SI; the ``paper`` formulation stores the
+    paper's units (mm for lengths, rad for angles), converted here.
+
+    Raises:
+        ErrorsFileError: The file is missing, not JSON, or has no ``selected.variables``.
+        ParameterNotFound: A variable that is not a parameter of this machine.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ErrorsFileError(str(path), "no such file; give the JSON of `urdf-accuracy map --out`")
+    try:
+        content = json.loads(path.read_text(encoding="utf-8"))
+    except ValueError as exc:
+        raise ErrorsFileError(str(path), f"is not JSON: {exc}") from None
+    try:
+        variables = content["selected"]["variables"]
+        formulation = content.get("formulation", "tolerance")
+    except (KeyError, TypeError, AttributeError):
+        raise ErrorsFileError(
+            str(path), "has no selected.variables: is it the JSON of `urdf-accuracy map`?"
+        ) from None
+    if not isinstance(variables, Mapping):
+        raise ErrorsFileError(str(path), "selected.variables must map parameter names to values")
+    values = dict(variables)
+    if formulation == "paper":  # the paper's units: mm and rad
+        kinds = {p.name: p.kind for p in machine.parameters}
+        values = {
+            k: (float(v) * 1e-3 if kinds.get(k) == "length" else v) for k, v in values.items()
+        }
+    tolerances = error_vector(machine, values, source=str(path))
+    if np.any(tolerances < 0):
+        raise ErrorsFileError(str(path), "tolerances must not be negative")
+    settings = content.get("settings") or {}
+    target = settings.get("target")
+    orientation = settings.get("orientation_target")
+    poses = content.get("poses")
+    return AllocationFile(
+        path=path,
+        formulation=formulation,
+        tolerances=tolerances,
+        poses=[dict(p) for p in poses] if poses else None,
+        target=float(target) if isinstance(target, (int, float)) else None,
+        orientation_target=float(orientation) if isinstance(orientation, (int, float)) else None,
+        settings=settings,
+    )
+
+
+def point_jacobians(machine: Machine, poses: Sequence[Mapping[str, object]]) -> np.ndarray:
+    """First-order tool-point Jacobians at the poses, shape (P, 3, n) (m per unit error)."""
+    out = []
+    for pose in poses:
+        q = machine.configuration(pose)
+        out.append(
+            tool_point_jacobian(error_jacobian(machine, q), tool_placement(machine, q).translation)
+        )
+    return np.stack(out)
+
+
+def worst_case_errors(
+    machine: Machine, tolerances: np.ndarray, poses: Sequence[Mapping[str, object]]
+) -> np.ndarray:
+    """First-order worst case of the tool position error per workpiece axis over the box.
+
+    ``sum_k |J_ik(q)| t_k`` at each pose: shape (P, 3), metres.
+    """
+    return np.abs(point_jacobians(machine, poses)) @ np.asarray(tolerances, dtype=float)
