@@ -15,9 +15,12 @@ TOL = np.tile([2e-6, 1.5e-6, 1e-6, 4e-6, 3e-6, 2e-6], 3)  # m and rad, per unit 
 
 def test_worst_case_against_brute_force_vertices(rng):
     # A small box: 2 units x 3 components -> 2^6 vertices, first-order tool error at each.
-    body = links("bed", "a", "b", "tool") + joint("X", "prismatic", "bed", "a") + joint(
-        "R", "revolute", "a", "b", axis="0 0 1", xyz="0.2 0 0.1"
-    ) + joint("t", "fixed", "b", "tool", xyz="0.3 0.05 -0.1")
+    body = (
+        links("bed", "a", "b", "tool")
+        + joint("X", "prismatic", "bed", "a")
+        + joint("R", "revolute", "a", "b", axis="0 0 1", xyz="0.2 0 0.1")
+        + joint("t", "fixed", "b", "tool", xyz="0.3 0.05 -0.1")
+    )
     import tempfile
     from pathlib import Path
 
@@ -44,8 +47,12 @@ def test_error_map_given_errors_is_exact(vmc):
     assert len(poses) == 27
     result = ua.error_map(vmc, poses, errors={"X.dg": "10arcsec", "Z.da": "1e-5rad"})
     for pose, e in zip(poses, result.errors, strict=True):
-        actual = ua.perturbed_tool_placement(vmc, ua.error_vector(vmc, {"X.dg": "10arcsec", "Z.da": "1e-5rad"}), pose)
-        np.testing.assert_allclose(e, actual.translation - ua.tool_placement(vmc, pose).translation, atol=1e-15)
+        actual = ua.perturbed_tool_placement(
+            vmc, ua.error_vector(vmc, {"X.dg": "10arcsec", "Z.da": "1e-5rad"}), pose
+        )
+        np.testing.assert_allclose(
+            e, actual.translation - ua.tool_placement(vmc, pose).translation, atol=1e-15
+        )
     assert result.max_magnitude == pytest.approx(result.magnitude.max())
     assert result.worst_pose == poses[result.worst_index]
     assert result.rms_magnitude <= result.max_magnitude
@@ -86,7 +93,9 @@ def test_monte_carlo_yield(vmc):
     assert ok.rss_estimate < worst
     loose = ua.monte_carlo_check(vmc, 3 * TOL, poses, target, samples=500, seed=1)
     assert loose.yield_ < 0.9
-    normal = ua.monte_carlo_check(vmc, TOL, poses, target, samples=500, distribution="normal", k=3, seed=1)
+    normal = ua.monte_carlo_check(
+        vmc, TOL, poses, target, samples=500, distribution="normal", k=3, seed=1
+    )
     assert 0.99 < normal.yield_ <= 1.0
     with pytest.raises(ua.UrdfAccuracyError, match="unknown distribution 'gauss'"):
         ua.monte_carlo_check(vmc, TOL, poses, target, distribution="gauss")
@@ -94,7 +103,11 @@ def test_monte_carlo_yield(vmc):
 
 def _result_file(tmp_path, vmc, formulation="tolerance", scale=1.0, **extra):
     values = {p.name: float(t) * scale for p, t in zip(vmc.parameters, TOL, strict=True)}
-    content = {"formulation": formulation, "settings": {"target": 2e-5}, "selected": {"variables": values}}
+    content = {
+        "formulation": formulation,
+        "settings": {"target": 2e-5},
+        "selected": {"variables": values},
+    }
     content.update(extra)
     path = tmp_path / "map.json"
     path.write_text(json.dumps(content))
@@ -110,17 +123,23 @@ def test_read_allocation_paper_units(tmp_path, vmc):
 
 
 def test_cli_errormap_and_check(tmp_path, vmc, capsys):
-    path = _result_file(tmp_path, vmc, poses=[{"X": 0.1, "Y": 0.0, "Z": 0.2}, {"X": -0.4, "Y": 0.25, "Z": 0.5}])
+    path = _result_file(
+        tmp_path, vmc, poses=[{"X": 0.1, "Y": 0.0, "Z": 0.2}, {"X": -0.4, "Y": 0.25, "Z": 0.5}]
+    )
     plot = tmp_path / "map.png"
     assert main(["errormap", str(VMC), "--result", str(path), "--plot", str(plot), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert len(out["points"]) == 2 and plot.stat().st_size > 10_000
-    expected = ua.worst_case_errors(vmc, TOL, [{"X": 0.1, "Y": 0.0, "Z": 0.2}, {"X": -0.4, "Y": 0.25, "Z": 0.5}])
+    expected = ua.worst_case_errors(
+        vmc, TOL, [{"X": 0.1, "Y": 0.0, "Z": 0.2}, {"X": -0.4, "Y": 0.25, "Z": 0.5}]
+    )
     assert out["max"]["x"] == pytest.approx(expected[:, 0].max())
     assert main(["check", str(VMC), "--result", str(path), "--samples", "200", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
     assert out["yield"] == 1.0 and out["target"] == 2e-5 and out["poses"] == 2
-    assert main(["check", str(VMC), "--result", str(path), "--samples", "200", "--target", "1um"]) == 0
+    assert (
+        main(["check", str(VMC), "--result", str(path), "--samples", "200", "--target", "1um"]) == 0
+    )
     text = capsys.readouterr().out
     assert "Yield within target" in text and "(um)" in text
 
@@ -144,6 +163,50 @@ def test_cli_bad_input(tmp_path, vmc, capsys, argv, match):
 
 def test_allocation_with_unknown_parameter(tmp_path, vmc):
     path = tmp_path / "map.json"
-    path.write_text(json.dumps({"formulation": "tolerance", "selected": {"variables": {"Q.dx": 1e-6}}}))
+    path.write_text(
+        json.dumps({"formulation": "tolerance", "selected": {"variables": {"Q.dx": 1e-6}}})
+    )
     with pytest.raises(ua.ParameterNotFound, match="map.json: unknown error parameter 'Q.dx'"):
         ua.read_allocation(vmc, path)
+
+
+def test_report_holds_every_section(tmp_path, vmc, capsys):
+    front = [
+        {"objectives": {"cost": c, "accuracy": a}, "variables": {}}
+        for c, a in ((3, 2e-5), (4, 1.2e-5))
+    ]
+    path = _result_file(tmp_path, vmc, front=front)
+    out = tmp_path / "report"
+    assert (
+        main(
+            [
+                "report",
+                str(VMC),
+                "--result",
+                str(path),
+                "--out",
+                str(out),
+                "--poses",
+                "30",
+                "--samples",
+                "100",
+            ]
+        )
+        == 0
+    )
+    assert "report.html" in capsys.readouterr().out
+    page = (out / "report.html").read_text()
+    for section in (
+        "Machine",
+        "Function - motion - action tree",
+        "Mapped accuracy of each unit",
+        "Pareto front",
+        "Error map",
+        "Contributions",
+        "Monte Carlo check",
+        "Error screw",
+    ):
+        assert f"<h2>{section}</h2>" in page
+    assert page.count("data:image/png;base64,") == 5  # front, map, contributions, histogram, screw
+    assert 'src="http' not in page and "<script" not in page  # self-contained
+    assert "(um)" in page and "Yield within the target of 20 um" in page

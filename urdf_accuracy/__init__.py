@@ -48,9 +48,11 @@ from .workspace import (
     error_map,
     grid_poses,
     monte_carlo_check,
+    plot_error_screw,
     read_allocation,
     sample_poses,
     worst_case_errors,
+    write_report,
 )
 
 __version__ = "0.1.0"
@@ -94,6 +96,7 @@ __all__ = [
     "monte_carlo_check",
     "parse_quantity",
     "perturbed_tool_placement",
+    "plot_error_screw",
     "read_allocation",
     "read_errors_file",
     "sample_poses",
@@ -103,4 +106,5 @@ __all__ = [
     "tool_point_jacobian",
     "twist_from_screw",
     "worst_case_errors",
+    "write_report",
 ]

@@ -12,10 +12,10 @@ import warnings
 from collections.abc import Sequence
 
 from ..exceptions import UrdfAccuracyError
-from . import _check, _errormap, _info, _screw
+from . import _check, _errormap, _info, _report, _screw
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
-COMMANDS = (_info, _screw, _errormap, _check)
+COMMANDS = (_info, _screw, _errormap, _check, _report)
 
 
 def build_parser() -> argparse.ArgumentParser:
