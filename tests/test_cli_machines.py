@@ -5,16 +5,18 @@ from __future__ import annotations
 import json
 
 import pytest
-from _machines_helpers import urdf
+from _machines_helpers import ROBOTS, urdf
 
 import urdf_accuracy as ua
 from urdf_accuracy.cli import main
 
+MEASURED = ROBOTS / "table_table_5axis_measured.accuracy.toml"
+
 
 def test_info_shows_fma_tree_iso_names_tables_and_costs(capsys):
-    assert main(["info", str(urdf("table_table_5axis"))]) == 0
+    assert main(["info", str(urdf("table_table_5axis")), "--sidecar", str(MEASURED)]) == 0
     out = capsys.readouterr().out
-    assert "sidecar: " in out and "table_table_5axis.accuracy.toml" in out
+    assert "sidecar: " in out and "table_table_5axis_measured.accuracy.toml" in out
     assert "Function: Five-axis contouring of the part" in out
     assert "|-- Motion: Linear feed of the tool" in out
     assert "`-- Unit (meta-action): C (continuous, axis C, workpiece chain)" in out
@@ -103,6 +105,8 @@ def test_screw_json_has_parameter_rows(capsys, tmp_path):
                 "--json",
                 "--q",
                 "X=50mm",
+                "--sidecar",
+                str(MEASURED),
             ]
         )
         == 0
@@ -112,7 +116,7 @@ def test_screw_json_has_parameter_rows(capsys, tmp_path):
     assert row["iso_name"] == "EXX" and row["value"] == pytest.approx(1e-6)
     assert row["tool_position_error"] == pytest.approx([1e-6, 0, 0])
     # the X table of the sidecar at 50 mm
-    machine = ua.load_machine(urdf("table_table_5axis"))
+    machine = ua.load_machine(urdf("table_table_5axis"), sidecar=MEASURED)
     twist = ua.measured_error_twist(machine, {"X": 0.05})
     assert out["measured_twist"]["linear"] == pytest.approx(list(twist[:3]), abs=1e-18)
     assert abs(twist[0]) > 1e-6

@@ -158,3 +158,24 @@ def test_errors_file_export_with_iso_names_reads_back(tmp_path):
     assert ua.load_errors(machine, path) == pytest.approx(errors, rel=1e-11, abs=1e-20)
     path.write_text(ua.toml_from_errors(machine, errors, iso=False))
     assert ua.load_errors(machine, path) == pytest.approx(errors, rel=1e-11, abs=1e-20)
+
+
+def test_batched_exact_errors_take_every_group_and_the_tables():
+    """The numpy batch (sites ordered along the chains) equals Pinocchio's perturbed model
+    with location, polynomial, assembly errors and a measured table."""
+    machine = ua.load_machine(
+        urdf("table_table_5axis"),
+        sidecar=ROBOTS / "table_table_5axis_measured.accuracy.toml",
+        assembly_errors=True,
+    )
+    assert machine.tables and {p.group for p in machine.parameters} == set(ua.GROUPS)
+    rng = np.random.default_rng(17)
+    poses = machine.random_positions(rng, 3)
+    draws = rng.uniform(-1e-3, 1e-3, (3, len(machine.parameters)))
+    batch = ua.tool_errors_exact(machine, draws, poses)
+    for i, pose in enumerate(poses):
+        nominal = ua.tool_placement(machine, pose)
+        for s in range(3):
+            actual = ua.perturbed_tool_placement(machine, draws[s], pose)
+            dp = actual.translation - nominal.translation
+            np.testing.assert_allclose(batch.position[i, s], dp, rtol=1e-9, atol=1e-15)

@@ -57,7 +57,12 @@ def test_bundled_sidecar_is_found_and_applied():
     assert machine.sidecar == ROBOTS / "table_table_5axis.accuracy.toml"
     groups = {p.group for p in machine.parameters}
     assert groups == {"motion", "location", "polynomial"}
-    assert list(machine.tables) == ["X"]
+    assert not machine.tables  # the default sidecar has no table (the Jacobian is at nominal)
+    measured = ua.load_machine(
+        urdf("table_table_5axis"), sidecar=ROBOTS / "table_table_5axis_measured.accuracy.toml"
+    )
+    assert list(measured.tables) == ["X"]
+    assert measured.parameters == machine.parameters
     assert [p.iso_name for p in machine.parameters if p.group == "polynomial"] == [
         "EYA.p1",
         "EYA.p2",

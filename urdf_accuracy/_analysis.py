@@ -105,7 +105,10 @@ class ErrorAnalysis:
         return {
             "positions": self.positions,
             "twist": {"linear": _l(self.twist[:3]), "angular": _l(self.twist[3:])},
-            "first_order": {"linear": _l(self.first_order[:3]), "angular": _l(self.first_order[3:])},
+            "first_order": {
+                "linear": _l(self.first_order[:3]),
+                "angular": _l(self.first_order[3:]),
+            },
             "screw": self.screw.to_dict(),
             "tool_position": _l(self.tool_position),
             "tool_position_error": _l(self.tool_position_error),
@@ -127,7 +130,9 @@ class ErrorAnalysis:
                         "angular": _l(self.unit_twists[i, 3:]),
                     },
                 }
-                for i, (name, screw) in enumerate(zip(self.unit_names, self.unit_screws, strict=True))
+                for i, (name, screw) in enumerate(
+                    zip(self.unit_names, self.unit_screws, strict=True)
+                )
             ],
         }
 
@@ -195,4 +200,3 @@ def analyze_errors(
         parameters=tuple(rows),
         measured_twist=measured,
     )
-

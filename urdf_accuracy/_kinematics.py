@@ -51,9 +51,7 @@ def _q(machine: Machine, q: np.ndarray | Mapping[str, object] | None) -> np.ndar
     return q
 
 
-def tool_placement(
-    machine: Machine, q: np.ndarray | Mapping[str, object] | None = None
-) -> pin.SE3:
+def tool_placement(machine: Machine, q: np.ndarray | Mapping[str, object] | None = None) -> pin.SE3:
     """Nominal placement of the tool frame in the workpiece frame, ``T_wt(q)``.
 
     Args:
@@ -144,6 +142,25 @@ def _error_motions(
         unit = machine.unit(name)
         after[unit.index] += table.at(unit_position(machine.model, data, unit, q))
     return after, before, assembly
+
+
+def measured_error_motions(
+    machine: Machine, q: np.ndarray | Mapping[str, object] | None = None
+) -> dict[str, np.ndarray]:
+    """The measured tables' error motions at a pose: ``{unit: (dx .. dg) (6,)}`` (m, rad).
+
+    Raises:
+        TableRangeError: A unit is outside its table's measured range.
+    """
+    if not machine.tables:
+        return {}
+    q = _q(machine, q)
+    model, data = machine.model, machine._data
+    pin.forwardKinematics(model, data, q)
+    return {
+        name: table.at(unit_position(model, data, machine.unit(name), q))
+        for name, table in machine.tables.items()
+    }
 
 
 def measured_error_twist(
@@ -240,7 +257,9 @@ def error_jacobian(
     return J
 
 
-def error_jacobians(machine: Machine, poses: Sequence[np.ndarray | Mapping[str, object]]) -> np.ndarray:
+def error_jacobians(
+    machine: Machine, poses: Sequence[np.ndarray | Mapping[str, object]]
+) -> np.ndarray:
     """Error Jacobians at many poses, shape (P, 6, len(machine.parameters)).
 
     See :func:`error_jacobian`.

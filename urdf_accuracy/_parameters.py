@@ -183,8 +183,9 @@ def error_vector(
         parameter, sign = by_name[name]
         if parameter.index in seen:
             raise QuantityError(
-                value, f"{name!r} and {seen[parameter.index]!r} are the same parameter; give it "
-                "once", source
+                value,
+                f"{name!r} and {seen[parameter.index]!r} are the same parameter; give it once",
+                source,
             )
         seen[parameter.index] = name
         label = f"{source}: {name}" if source else name
@@ -227,9 +228,7 @@ def read_errors_file(path: str | os.PathLike) -> dict[str, object]:
                 break
             continue
         if not isinstance(content, dict):
-            raise ErrorsFileError(
-                str(path), "must hold a table mapping parameter names to values"
-            )
+            raise ErrorsFileError(str(path), "must hold a table mapping parameter names to values")
         return content
     raise ErrorsFileError(str(path), "cannot be read " + "; ".join(problems))
 

@@ -133,8 +133,16 @@ def run(args: argparse.Namespace) -> int:
           f"root (bed): {machine.root}")
     print(f"\nMeta-action units ({machine.n_units}):")
     rows = [
-        [u.index + 1, u.name, u.kind, vector(u.axis, 1.0, 3), u.axis_letter or "-",
-         u.parent or "-", u.chain, _limits(u)]
+        [
+            u.index + 1,
+            u.name,
+            u.kind,
+            vector(u.axis, 1.0, 3),
+            u.axis_letter or "-",
+            u.parent or "-",
+            u.chain,
+            _limits(u),
+        ]
         for u in machine.units
     ]
     print(table(["#", "unit", "kind", "axis (unit frame)", "ISO axis", "parent", "chain",
