@@ -179,3 +179,24 @@ def test_batched_exact_errors_take_every_group_and_the_tables():
             actual = ua.perturbed_tool_placement(machine, draws[s], pose)
             dp = actual.translation - nominal.translation
             np.testing.assert_allclose(batch.position[i, s], dp, rtol=1e-9, atol=1e-15)
+
+
+def test_perturbed_model_leaves_the_machine_unchanged():
+    machine = _everything(urdf("head_table_5axis"))
+    before = [m.homogeneous.copy() for m in machine.model.jointPlacements]
+    frames = [f.placement.homogeneous.copy() for f in machine.model.frames]
+    errors = np.random.default_rng(4).normal(size=len(machine.parameters)) * 1e-4
+    pose = {"X": 0.1, "B": 0.3}
+    model, data = ua.perturbed_model(machine, errors, pose)
+    relative = data.oMf[machine.workpiece_frame_id].actInv(data.oMf[machine.tool_frame_id])
+    expected = ua.perturbed_tool_placement(machine, errors, pose)
+    assert relative.homogeneous == pytest.approx(expected.homogeneous, abs=1e-15)
+    assert model is not machine.model
+    assert all(
+        np.array_equal(a, m.homogeneous) for a, m in zip(before, machine.model.jointPlacements)
+    )
+    assert all(
+        np.array_equal(a, f.placement.homogeneous) for a, f in zip(frames, machine.model.frames)
+    )
+    # and the error of the tool frame really is there
+    assert np.abs(relative.translation - ua.tool_placement(machine, pose).translation).max() > 1e-5

@@ -64,18 +64,15 @@ def tool_placement(machine: Machine, q: np.ndarray | Mapping[str, object] | None
     return data.oMf[machine.workpiece_frame_id].actInv(data.oMf[machine.tool_frame_id])
 
 
-def perturbed_tool_placement(
+def perturbed_model(
     machine: Machine, errors: np.ndarray, q: np.ndarray | Mapping[str, object] | None = None
-) -> pin.SE3:
-    """Exact placement of the tool in the workpiece frame with the errors applied.
+) -> tuple[pin.Model, pin.Data]:
+    """A perturbed copy of the machine's Pinocchio model and its data at q.
 
-    In a copy of the Pinocchio model, each unit's joint placement becomes
-    ``M_j exp6(delta_j) X_j(q) exp6(eps_j(q)) X_j(q)^-1``, which at q places the unit at
-    ``M_j exp6(delta_j) X_j(q) exp6(eps_j(q))``: delta_j its location errors (before the
-    motion), eps_j(q) its error motion after it (the constant parameters, plus the
-    polynomial terms and the measured table at the unit's position). Assembly errors perturb
-    the fixed joints' placements (see :mod:`urdf_accuracy._assembly`). The machine's own
-    model is left as it is.
+    The model is the one :func:`perturbed_tool_placement` describes; the data holds its
+    frame forward kinematics at q, so ``data.oMf[frame]`` and ``data.oMi[joint]`` are the exact
+    placements (root frame) of every frame and joint with the errors applied (for a viewer's
+    ghost, say). Valid at this q only (the error motions depend on the pose).
 
     Args:
         machine: The machine.
@@ -109,6 +106,31 @@ def perturbed_tool_placement(
         )
     data = perturbed.createData()
     pin.framesForwardKinematics(perturbed, data, q)
+    return perturbed, data
+
+
+def perturbed_tool_placement(
+    machine: Machine, errors: np.ndarray, q: np.ndarray | Mapping[str, object] | None = None
+) -> pin.SE3:
+    """Exact placement of the tool in the workpiece frame with the errors applied.
+
+    In a copy of the Pinocchio model, each unit's joint placement becomes
+    ``M_j exp6(delta_j) X_j(q) exp6(eps_j(q)) X_j(q)^-1``, which at q places the unit at
+    ``M_j exp6(delta_j) X_j(q) exp6(eps_j(q))``: delta_j its location errors (before the
+    motion), eps_j(q) its error motion after it (the constant parameters, plus the
+    polynomial terms and the measured table at the unit's position). Assembly errors perturb
+    the fixed joints' placements (see :mod:`urdf_accuracy._assembly`). The machine's own
+    model is left as it is.
+
+    Args:
+        machine: The machine.
+        errors: Error vector, shape (len(machine.parameters),), SI.
+        q: As in :func:`tool_placement`.
+
+    Raises:
+        TableRangeError: A unit with a measured table is outside its measured range.
+    """
+    _, data = perturbed_model(machine, errors, q)
     return data.oMf[machine.workpiece_frame_id].actInv(data.oMf[machine.tool_frame_id])
 
 
