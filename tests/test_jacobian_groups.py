@@ -193,10 +193,12 @@ def test_perturbed_model_leaves_the_machine_unchanged():
     assert relative.homogeneous == pytest.approx(expected.homogeneous, abs=1e-15)
     assert model is not machine.model
     assert all(
-        np.array_equal(a, m.homogeneous) for a, m in zip(before, machine.model.jointPlacements)
+        np.array_equal(a, m.homogeneous)
+        for a, m in zip(before, machine.model.jointPlacements, strict=True)
     )
     assert all(
-        np.array_equal(a, f.placement.homogeneous) for a, f in zip(frames, machine.model.frames)
+        np.array_equal(a, f.placement.homogeneous)
+        for a, f in zip(frames, machine.model.frames, strict=True)
     )
     # and the error of the tool frame really is there
     assert np.abs(relative.translation - ua.tool_placement(machine, pose).translation).max() > 1e-5
