@@ -25,15 +25,21 @@ def _time(fn, repeat: int) -> float:
 
 
 def main() -> None:
-    print(f"{'machine':<20} {'groups':<28} {'N':>4} {'J (us)':>9} {'exact (us)':>11} "
-          f"{'FD J (ms)':>10} {'FD/J':>7}")
+    print(
+        f"{'machine':<20} {'groups':<28} {'N':>4} {'J (us)':>9} {'exact (us)':>11} "
+        f"{'FD J (ms)':>10} {'FD/J':>7}"
+    )
     for name in ("table_table_5axis", "head_table_5axis"):
         path = ROBOTS / f"{name}.urdf"
         plain = ua.load_machine(path, sidecar=False)
         full = ua.load_machine(
-            path, sidecar=False, location_errors=True, assembly_errors=True,
+            path,
+            sidecar=False,
+            location_errors=True,
+            assembly_errors=True,
             motions={u.name: {"dx": 2, "dy": 2, "dz": 2} for u in plain.units if u.name != "X"},
-            tables={"X": ROBOTS / "table_table_5axis_X.csv"} if name == "table_table_5axis"
+            tables={"X": ROBOTS / "table_table_5axis_X.csv"}
+            if name == "table_table_5axis"
             else None,
         )
         label_full = "all groups" + (" (+table on X)" if name == "table_table_5axis" else "")
@@ -45,8 +51,10 @@ def main() -> None:
             t_x = _time(lambda m=machine, q=q, e=errors: ua.perturbed_tool_placement(m, e, q), 300)
             n = len(machine.parameters)
             t_fd = 2 * n * _time(lambda m=machine, q=q, e=errors: ua.error_twist(m, e, q), 30)
-            print(f"{name:<20} {label:<28} {n:>4} {t_j * 1e6:>9.1f} {t_x * 1e6:>11.1f} "
-                  f"{t_fd * 1e3:>10.2f} {t_fd / t_j:>7.0f}")
+            print(
+                f"{name:<20} {label:<28} {n:>4} {t_j * 1e6:>9.1f} {t_x * 1e6:>11.1f} "
+                f"{t_fd * 1e3:>10.2f} {t_fd / t_j:>7.0f}"
+            )
 
 
 if __name__ == "__main__":

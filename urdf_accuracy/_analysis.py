@@ -72,8 +72,16 @@ class ErrorAnalysis:
             and self.unit_screws == other.unit_screws
             and all(
                 np.array_equal(getattr(self, f), getattr(other, f))
-                for f in ("errors", "twist", "first_order", "tool_position",
-                          "tool_position_error", "unit_twists", "jacobian", "measured_twist")
+                for f in (
+                    "errors",
+                    "twist",
+                    "first_order",
+                    "tool_position",
+                    "tool_position_error",
+                    "unit_twists",
+                    "jacobian",
+                    "measured_twist",
+                )
             )
             and self.parameters == other.parameters
         )
@@ -114,8 +122,10 @@ class ErrorAnalysis:
             "tool_position_error": _l(self.tool_position_error),
             "tool_position_error_first_order": _l(self.tool_position_error_first_order),
             "orientation_error": self.orientation_error,
-            "measured_twist": {"linear": _l(self.measured_twist[:3]),
-                               "angular": _l(self.measured_twist[3:])},
+            "measured_twist": {
+                "linear": _l(self.measured_twist[:3]),
+                "angular": _l(self.measured_twist[3:]),
+            },
             "parameters": list(self.parameters),
             "units": [
                 {
@@ -170,16 +180,14 @@ def analyze_errors(
     unit_of = np.array(
         [-1 if p.group == "assembly" else machine.unit(p.unit).index for p in machine.parameters]
     )
-    unit_twists = np.stack(
-        [J[:, unit_of == i] @ eps[unit_of == i] for i in range(machine.n_units)]
-    )
+    unit_twists = np.stack([J[:, unit_of == i] @ eps[unit_of == i] for i in range(machine.n_units)])
     if machine.tables:
         measured_only = np.zeros_like(eps)
         table_blocks, _, _ = _error_motions(machine, measured_only, config, machine._data)
         for unit in machine.units:
-            unit_twists[unit.index] += J[:, 6 * unit.index : 6 * unit.index + 6] @ table_blocks[
-                unit.index
-            ]
+            unit_twists[unit.index] += (
+                J[:, 6 * unit.index : 6 * unit.index + 6] @ table_blocks[unit.index]
+            )
     tool_position = np.asarray(nominal.translation).copy()
     point = tool_point_jacobian(J, tool_position)
     rows = parameter_rows(machine, eps)

@@ -85,9 +85,7 @@ def perturbed_model(
     q = _q(machine, q)
     eps = np.asarray(errors, dtype=float).reshape(-1)
     if eps.shape != (len(machine.parameters),):
-        raise ValueError(
-            f"an error vector has shape ({len(machine.parameters)},), got {eps.shape}"
-        )
+        raise ValueError(f"an error vector has shape ({len(machine.parameters)},), got {eps.shape}")
     model = machine.model
     nominal = machine._data
     pin.forwardKinematics(model, nominal, q)

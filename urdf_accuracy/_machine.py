@@ -237,9 +237,7 @@ class Machine:
         Raises:
             JointNotFound: ``joint`` is neither a unit nor an assembly joint.
         """
-        if joint not in self._units_by_name and joint not in {
-            a.name for a in self.assembly_joints
-        }:
+        if joint not in self._units_by_name and joint not in {a.name for a in self.assembly_joints}:
             valid = list(self._units_by_name) + [a.name for a in self.assembly_joints]
             raise JointNotFound(joint, valid, f"{joint!r} is not a unit or assembly joint")
         return cost_parameters(self.description.cost, joint)
@@ -512,7 +510,8 @@ def load_machine(
             else the root link.
         package_dirs: Folders in which ``package://`` mesh paths are looked for.
         sidecar: The machine description TOML. None: ``<stem>.accuracy.toml`` beside the URDF
-            if it exists; False: none; a path: that file (it must exist).
+            if it exists; True: that file, which must exist; False: none; a path: that file
+            (it must exist).
         axis_letters: ``{joint: letter}``, for joints whose axis letter cannot be guessed
             (X Y Z U V W linear, A B C rotary).
         location_errors: True (every unit), a list of units, or False: which units get location

@@ -162,8 +162,10 @@ def error_vector(
         array = np.asarray(errors, dtype=float)
         if array.size != n:
             raise QuantityError(
-                errors, f"an error array must have {n} values (one per parameter of "
-                f"machine.parameters), got shape {array.shape}", source
+                errors,
+                f"an error array must have {n} values (one per parameter of "
+                f"machine.parameters), got shape {array.shape}",
+                source,
             )
         if not np.all(np.isfinite(array)):
             raise QuantityError(errors, "the error array holds NaN or infinite values", source)
@@ -279,7 +281,6 @@ def parameter_rows(machine: Machine, errors: np.ndarray | None = None) -> list[d
 def signed_permutation(rotation: np.ndarray) -> list[tuple[int, float]] | None:
     """For a rotation that is a signed permutation: frame axis i -> (machine axis, sign)."""
     return _signed_permutation(rotation)
-
 
 
 def toml_from_errors(machine: Machine, errors: np.ndarray, iso: bool = True) -> str:

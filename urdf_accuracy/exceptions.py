@@ -226,8 +226,9 @@ class TableRangeError(UrdfAccuracyError, ValueError):
         upper: The last measured position (m or rad).
     """
 
-    def __init__(self, path: str, joint: str, position: float, lower: float, upper: float,
-                 linear: bool):
+    def __init__(
+        self, path: str, joint: str, position: float, lower: float, upper: float, linear: bool
+    ):
         self.path = str(path)
         self.joint = joint
         self.position = position

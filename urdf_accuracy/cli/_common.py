@@ -31,30 +31,42 @@ def add_machine_arguments(parser: argparse.ArgumentParser) -> None:
         help="folder where package:// meshes are found (repeatable)",
     )
     group = parser.add_argument_group(
-        "machine description", "beyond the URDF; these override the sidecar "
-        "<name>.accuracy.toml beside the URDF, which is read when it exists"
+        "machine description",
+        "beyond the URDF; these override the sidecar "
+        "<name>.accuracy.toml beside the URDF, which is read when it exists",
     )
     side = group.add_mutually_exclusive_group()
     side.add_argument("--sidecar", metavar="TOML", help="the machine description file to read")
     side.add_argument("--no-sidecar", action="store_true", help="read no sidecar")
     group.add_argument(
-        "--axis", metavar="JOINT=LETTER", action="append", default=[],
+        "--axis",
+        metavar="JOINT=LETTER",
+        action="append",
+        default=[],
         help="axis letter of a joint (X Y Z U V W linear, A B C rotary); repeatable",
     )
     group.add_argument(
-        "--location-errors", action="store_true",
+        "--location-errors",
+        action="store_true",
         help="give every unit its location errors (axis line position and orientation)",
     )
     group.add_argument(
-        "--assembly-errors", action="store_true",
+        "--assembly-errors",
+        action="store_true",
         help="give every fixed joint six assembly errors",
     )
     group.add_argument(
-        "--polynomial", metavar="JOINT.MOTION=DEGREE", action="append", default=[],
+        "--polynomial",
+        metavar="JOINT.MOTION=DEGREE",
+        action="append",
+        default=[],
         help="a polynomial error motion, e.g. X.EYX=2 or X.dy=2; repeatable",
     )
     group.add_argument(
-        "--table", metavar="JOINT=CSV", action="append", default=[],
+        "--table",
+        metavar="JOINT=CSV",
+        action="append",
+        default=[],
         help="a measured error table of a unit (CSV: position, then ISO columns); repeatable",
     )
 
@@ -85,8 +97,9 @@ def machine_from_args(args: argparse.Namespace) -> Machine:
     """Load the machine the arguments name (the description options are optional)."""
     sidecar = False if getattr(args, "no_sidecar", False) else getattr(args, "sidecar", None)
     motions: dict[str, dict[str, int]] = {}
-    for key, degree in _pairs(getattr(args, "polynomial", []), "--polynomial",
-                              "JOINT.MOTION=DEGREE, e.g. X.EYX=2").items():
+    for key, degree in _pairs(
+        getattr(args, "polynomial", []), "--polynomial", "JOINT.MOTION=DEGREE, e.g. X.EYX=2"
+    ).items():
         joint, dot, motion = key.rpartition(".")
         if not dot or not joint or not degree.isdigit():
             raise QuantityError(
@@ -94,10 +107,12 @@ def machine_from_args(args: argparse.Namespace) -> Machine:
             )
         motions.setdefault(joint, {})[motion] = int(degree)
     return load_machine(
-        args.urdf, tool=args.tool, workpiece=args.workpiece, package_dirs=args.package_dir,
+        args.urdf,
+        tool=args.tool,
+        workpiece=args.workpiece,
+        package_dirs=args.package_dir,
         sidecar=sidecar,
-        axis_letters=_pairs(getattr(args, "axis", []), "--axis", "JOINT=LETTER, e.g. j1=X")
-        or None,
+        axis_letters=_pairs(getattr(args, "axis", []), "--axis", "JOINT=LETTER, e.g. j1=X") or None,
         location_errors=True if getattr(args, "location_errors", False) else None,
         assembly_errors=True if getattr(args, "assembly_errors", False) else None,
         motions=motions or None,

@@ -21,7 +21,8 @@ _WHERE = {
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the subcommand."""
     parser = subparsers.add_parser(
-        "info", help="list the meta-action units, FMA tree and error parameters",
+        "info",
+        help="list the meta-action units, FMA tree and error parameters",
         description="List the machine's meta-action units (movable joints), their chains, the "
         "function -> motion -> unit (FMA) tree of its sidecar, its error parameters with their "
         "ISO 230 names, its measured error tables and cost parameters.",
@@ -129,8 +130,10 @@ def run(args: argparse.Namespace) -> int:
         return 0
     print(f"Machine {machine.name!r} ({machine.path})")
     print(f"  sidecar: {machine.sidecar or 'none'}")
-    print(f"  tool frame: {machine.tool}    workpiece frame: {machine.workpiece}    "
-          f"root (bed): {machine.root}")
+    print(
+        f"  tool frame: {machine.tool}    workpiece frame: {machine.workpiece}    "
+        f"root (bed): {machine.root}"
+    )
     print(f"\nMeta-action units ({machine.n_units}):")
     rows = [
         [
@@ -145,8 +148,12 @@ def run(args: argparse.Namespace) -> int:
         ]
         for u in machine.units
     ]
-    print(table(["#", "unit", "kind", "axis (unit frame)", "ISO axis", "parent", "chain",
-                 "travel"], rows))
+    print(
+        table(
+            ["#", "unit", "kind", "axis (unit frame)", "ISO axis", "parent", "chain", "travel"],
+            rows,
+        )
+    )
     if machine.fma:
         print("\nFMA tree (function -> motion -> meta-action unit):")
         print("\n".join(fma_tree(machine)))
@@ -157,12 +164,12 @@ def run(args: argparse.Namespace) -> int:
     groups = {}
     for p in machine.parameters:
         groups[p.group] = groups.get(p.group, 0) + 1
-    print(f"\nError parameters ({len(machine.parameters)}: "
-          + ", ".join(f"{n} {g}" for g, n in groups.items())
-          + "; each in its frame; ISO values are along/about the machine's + axes):")
-    rows = [
-        [p.iso_name or "-", p.name, p.group, p.si_unit, meaning(p)] for p in machine.parameters
-    ]
+    print(
+        f"\nError parameters ({len(machine.parameters)}: "
+        + ", ".join(f"{n} {g}" for g, n in groups.items())
+        + "; each in its frame; ISO values are along/about the machine's + axes):"
+    )
+    rows = [[p.iso_name or "-", p.name, p.group, p.si_unit, meaning(p)] for p in machine.parameters]
     print(table(["ISO 230", "parameter", "group", "unit", "meaning"], rows))
     if machine.tables:
         print("\nMeasured error tables (interpolated linearly; not extrapolated):")
@@ -170,14 +177,27 @@ def run(args: argparse.Namespace) -> int:
         for name, t in machine.tables.items():
             scale, symbol = (1e3, "mm") if t.linear else (_DEG, "deg")
             names = [machine.parameter(f"{name}.{c}").iso_name or c for c in t.columns]
-            rows.append([name, t.path, f"{t.lower * scale:g} .. {t.upper * scale:g} {symbol}",
-                         len(t.positions), " ".join(names)])
+            rows.append(
+                [
+                    name,
+                    t.path,
+                    f"{t.lower * scale:g} .. {t.upper * scale:g} {symbol}",
+                    len(t.positions),
+                    " ".join(names),
+                ]
+            )
         print(table(["unit", "file", "range", "nodes", "components"], rows))
     costs = [(u.name, machine.cost_parameters(u.name)) for u in machine.units]
     costs = [(n, c) for n, c in costs if c is not None]
     if costs:
         print("\nCost of accuracy a exp(-x / b) per unit:")
-        print(table(["unit", "a", "b (lengths, um)", "b (angles, urad)"],
-                    [[n, f"{c.a:g}", f"{c.b_length * 1e6:g}", f"{c.b_angle * 1e6:g}"]
-                     for n, c in costs]))
+        print(
+            table(
+                ["unit", "a", "b (lengths, um)", "b (angles, urad)"],
+                [
+                    [n, f"{c.a:g}", f"{c.b_length * 1e6:g}", f"{c.b_angle * 1e6:g}"]
+                    for n, c in costs
+                ],
+            )
+        )
     return 0

@@ -142,8 +142,19 @@ def report(machine: Machine, a: ErrorAnalysis) -> str:
             value = row["value"]
             shown = f"{value / UM:.4g} um" if row["unit"] == "m" else f"{value / URAD:.4g} urad"
             dp = np.asarray(row["tool_position_error"])
-            rows.append([row["iso_name"] or "-", row["name"], row["group"], shown,
-                         vector(dp, UM), f"{np.linalg.norm(dp) / UM:.4g}"])
-        lines.append(table(["ISO 230", "parameter", "group", "value", "tool point dp (um)",
-                            "|dp| (um)"], rows))
+            rows.append(
+                [
+                    row["iso_name"] or "-",
+                    row["name"],
+                    row["group"],
+                    shown,
+                    vector(dp, UM),
+                    f"{np.linalg.norm(dp) / UM:.4g}",
+                ]
+            )
+        lines.append(
+            table(
+                ["ISO 230", "parameter", "group", "value", "tool point dp (um)", "|dp| (um)"], rows
+            )
+        )
     return "\n".join(lines)
