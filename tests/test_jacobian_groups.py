@@ -108,7 +108,7 @@ def test_backward_compatible_without_sidecar_and_options():
     from urdf_accuracy._parameters import parameters_for_units
 
     for path in (ROBOTS / "vmc_3axis.urdf", ROBOTS / "pallet_changer.urdf", urdf("hmc_4axis")):
-        machine = ua.load_machine(path)
+        machine = ua.load_machine(path, sidecar=False)
         assert machine.parameters == parameters_for_units(machine.units, machine.model)
         assert [p.index for p in machine.parameters] == list(range(6 * machine.n_units))
         assert all(p.group == "motion" for p in machine.parameters)

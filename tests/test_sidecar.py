@@ -233,4 +233,5 @@ def test_cost_of_assembly_joints_and_unknown_joint():
     assert (cost.a, cost.b_length, cost.b_angle) == pytest.approx((1.0, 2e-6, 10e-6))
     with pytest.raises(ua.JointNotFound, match="'spindle_nose' is not a unit or assembly joint"):
         machine.cost_parameters("spindle_nose")
-    assert ua.load_machine(urdf("hmc_4axis")).cost_parameters("X") is None
+    assert ua.load_machine(urdf("hmc_4axis"), sidecar=False).cost_parameters("X") is None
+    assert ua.load_machine(urdf("hmc_4axis")).cost_parameters("B").a == 2.0
