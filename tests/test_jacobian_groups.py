@@ -6,10 +6,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from _machines_helpers import FIVE_AXIS, ROBOTS, finite_difference_jacobian, urdf
 
 import urdf_accuracy as ua
+from urdf_accuracy._motions import unit_position
 
 SHARED = Path("/work/shared/urdf")
 
@@ -202,3 +204,49 @@ def test_perturbed_model_leaves_the_machine_unchanged():
     )
     # and the error of the tool frame really is there
     assert np.abs(relative.translation - ua.tool_placement(machine, pose).translation).max() > 1e-5
+
+
+MIMIC = """<?xml version="1.0"?>
+<robot name="mimic">
+  <link name="base"/><link name="a"/><link name="b"/><link name="c"/><link name="tool"/>
+  <joint name="J1" type="prismatic"><parent link="base"/><child link="a"/>
+    <origin xyz="0 0 0.2"/><axis xyz="1 0 0"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+  <joint name="mount" type="fixed"><parent link="a"/><child link="b"/>
+    <origin xyz="0.1 0 0.5" rpy="0.3 0 0"/></joint>
+  <joint name="J2" type="revolute"><parent link="b"/><child link="c"/>
+    <axis xyz="0 0.6 0.8"/><limit lower="-2" upper="2" effort="1" velocity="1"/>
+    <mimic joint="J1" multiplier="-2" offset="0.1"/></joint>
+  <joint name="t" type="fixed"><parent link="c"/><child link="tool"/>
+    <origin xyz="0.05 0.1 -0.2" rpy="0.1 0.2 0.3"/></joint>
+</robot>
+"""
+
+
+def test_mimic_oblique_and_fixed_between_units(tmp_path):
+    """A mimic joint (its position read from its motion), an oblique axis (no ISO names) and
+    a fixed joint between two units, with every group on."""
+    path = tmp_path / "mimic.urdf"
+    path.write_text(MIMIC)
+    machine = ua.load_machine(
+        path,
+        location_errors=True,
+        assembly_errors=True,
+        motions={"J1": {"dy": 2}, "J2": {"dx": 2, "dg": 1}},
+    )
+    assert machine.unit("J2").mimic == "J1"
+    assert [p.name for p in machine.parameters if p.unit == "J2" and p.group == "location"] == [
+        "J2.location.dx",
+        "J2.location.dy",
+        "J2.location.da",
+        "J2.location.db",
+    ]
+    for x in (-0.4, 0.3):
+        q = machine.configuration({"J1": x})
+        pin_data = machine.model.createData()
+        pin.forwardKinematics(machine.model, pin_data, q)
+        assert unit_position(machine.model, pin_data, machine.unit("J2"), q) == pytest.approx(
+            -2 * x + 0.1
+        )
+        difference = finite_difference_jacobian(machine, q) - ua.error_jacobian(machine, q)
+        assert np.abs(difference).max() < 1e-8

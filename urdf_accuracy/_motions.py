@@ -272,20 +272,24 @@ def polynomial_parameters(
     return out
 
 
-def unit_position(model: pin.Model, data: pin.Data, unit, q: np.ndarray) -> float:
-    """The position of a unit (m or rad) at configuration q, after forward kinematics.
+def unit_position(model: pin.Model, data: pin.Data, unit: MetaActionUnit, q: np.ndarray) -> float:
+    """The position of a unit (m or rad) at configuration q: its URDF joint value.
 
-    Read from q for a settable joint, from the joint's motion ``M^-1 liMi`` for a mimic joint.
+    Read from q; a mimic joint's is ``multiplier * master + offset`` (``data`` is unused,
+    kept for callers that have forward kinematics at hand).
     """
     joint = model.joints[unit.joint_id]
     if unit.mimic is None:
         if joint.nq == 2:
             return math.atan2(q[joint.idx_q + 1], q[joint.idx_q])
         return float(q[joint.idx_q])
-    motion = model.jointPlacements[unit.joint_id].actInv(data.liMi[unit.joint_id])
-    if unit.is_linear:
-        return float(unit.axis @ motion.translation)
-    return float(unit.axis @ pin.log3(motion.rotation))
+    mimic = joint.extract()
+    master = model.joints[model.getJointId(unit.mimic)]
+    if master.nq == 2:
+        value = math.atan2(q[master.idx_q + 1], q[master.idx_q])
+    else:
+        value = float(q[master.idx_q])
+    return float(mimic.scaling) * value + float(mimic.offset)
 
 
 def normalized_position(unit, position: float) -> float:

@@ -171,6 +171,11 @@ def run(args: argparse.Namespace) -> int:
     )
     rows = [[p.iso_name or "-", p.name, p.group, p.si_unit, meaning(p)] for p in machine.parameters]
     print(table(["ISO 230", "parameter", "group", "unit", "meaning"], rows))
+    if "polynomial" in groups:
+        print(
+            "  (u: the unit's position normalised to [-1, 1] over its travel, s / pi if "
+            "unbounded; a coefficient is its term's value at the end of the travel)"
+        )
     if machine.tables:
         print("\nMeasured error tables (interpolated linearly; not extrapolated):")
         rows = []
