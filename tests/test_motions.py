@@ -129,3 +129,39 @@ def test_bad_tables(tmp_path, text, match):
 def test_missing_table_file(tmp_path):
     with pytest.raises(ua.ErrorTableError, match=r"nope.csv: no such file"):
         ua.load_machine(urdf("hmc_4axis"), sidecar=False, tables={"X": tmp_path / "nope.csv"})
+
+
+def test_several_files_of_one_unit_are_combined(tmp_path):
+    """Positioning and straightness measured apart, on different grids: each component keeps
+    its own interpolation, the range is the overlap."""
+    (tmp_path / "pos.csv").write_text("X,EXX\n-365,-0.004\n0,0.001\n365,0.006\n")
+    (tmp_path / "str.csv").write_text("X,EYX,EZX\n-300,0.002,0\n-100,0,0.001\n300,0.004,0.003\n")
+    machine = ua.load_machine(
+        urdf("hmc_4axis"), sidecar=False, tables={"X": [tmp_path / "pos.csv", tmp_path / "str.csv"]}
+    )
+    table = machine.tables["X"]
+    assert table.columns == ("dx", "dy", "dz")
+    assert (table.lower, table.upper) == pytest.approx((-0.3, 0.3))
+    assert table.at(0.0) == pytest.approx([1e-6, 1e-6, 1.5e-6, 0, 0, 0])
+    assert table.at(-0.1) == pytest.approx([(1 - 0.1 / 0.365 * 5) * 1e-6, 0, 1e-6, 0, 0, 0])
+    assert table.at(0.2)[0] == pytest.approx((1 + 0.2 / 0.365 * 5) * 1e-6)
+    with pytest.raises(ua.TableRangeError, match=r"pos.csv \+ .*str.csv: joint 'X' at 320 mm"):
+        table.at(0.32)
+    (tmp_path / "again.csv").write_text("X,dx\n-100,0\n100,0\n")
+    with pytest.raises(ua.ErrorTableError, match=r"component dx of joint 'X' is in both"):
+        ua.load_machine(
+            urdf("hmc_4axis"),
+            sidecar=False,
+            tables={"X": [tmp_path / "pos.csv", tmp_path / "again.csv"]},
+        )
+    (tmp_path / "far.csv").write_text("X,EYX\n400,0\n500,0\n")
+    with pytest.raises(ua.ErrorTableError, match="do not overlap"):
+        ua.load_machine(
+            urdf("hmc_4axis"),
+            sidecar=False,
+            tables={"X": [tmp_path / "pos.csv", tmp_path / "far.csv"]},
+        )
+    side = tmp_path / "hmc.accuracy.toml"
+    side.write_text('[motions.X]\ntable = ["pos.csv", "str.csv"]\n')
+    from_sidecar = ua.load_machine(urdf("hmc_4axis"), sidecar=side)
+    assert from_sidecar.tables["X"] == table

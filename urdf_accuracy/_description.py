@@ -36,7 +36,7 @@ class MachineDescription:
         location: The units with location errors.
         assembly: The fixed joints with assembly errors.
         polynomials: ``{joint: {ISO name or component: degree}}`` as given.
-        tables: ``{joint: CSV file}``.
+        tables: ``{joint: (CSV file, ...)}``.
         cost: ``{joint or "default": {"a", "b", "b_angle"}}`` (SI).
         fma: The function -> motion -> unit tree.
         sources: ``{"axes" | "location" | "assembly" | "motions" | "tables" | "cost" |
@@ -48,7 +48,7 @@ class MachineDescription:
     location: tuple[str, ...] = ()
     assembly: tuple[str, ...] = ()
     polynomials: dict[str, dict[str, int]] = field(default_factory=dict)
-    tables: dict[str, Path] = field(default_factory=dict)
+    tables: dict[str, tuple[Path, ...]] = field(default_factory=dict)
     cost: dict[str, dict[str, float]] = field(default_factory=dict)
     fma: tuple[Function, ...] = ()
     sources: dict[str, str] = field(default_factory=dict)
@@ -86,7 +86,7 @@ def describe(
     location_errors: bool | Sequence[str] | None = None,
     assembly_errors: bool | Sequence[str] | None = None,
     motions: Mapping[str, Mapping[str, int]] | None = None,
-    tables: Mapping[str, str | os.PathLike] | None = None,
+    tables: Mapping[str, str | os.PathLike | Sequence[str | os.PathLike]] | None = None,
 ) -> MachineDescription:
     """Merge the options over the sidecar and check every joint name against the URDF.
 
@@ -188,11 +188,17 @@ def describe(
             polynomials[joint] = dict(degrees)
             if source != side:
                 sources["motions"] = source
-    table_files: dict[str, Path] = {}
+    table_files: dict[str, tuple[Path, ...]] = {}
     sources["tables"] = side or "load_machine(tables=...)"
     for given, source in (
         (sidecar.tables if sidecar else {}, side),
-        ({k: Path(v) for k, v in (tables or {}).items()}, "load_machine(tables=...)"),
+        (
+            {
+                k: tuple(Path(f) for f in v) if isinstance(v, (list, tuple)) else (Path(v),)
+                for k, v in (tables or {}).items()
+            },
+            "load_machine(tables=...)",
+        ),
     ):
         for joint, path in given.items():
             if joint not in movable:

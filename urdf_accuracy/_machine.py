@@ -494,7 +494,7 @@ def load_machine(
     location_errors: bool | Sequence[str] | None = None,
     assembly_errors: bool | Sequence[str] | None = None,
     motions: Mapping[str, Mapping[str, int]] | None = None,
-    tables: Mapping[str, str | os.PathLike] | None = None,
+    tables: Mapping[str, str | os.PathLike | Sequence[str | os.PathLike]] | None = None,
 ) -> Machine:
     """Load a machine tool from a URDF file (and its sidecar, if it has one).
 
@@ -518,7 +518,8 @@ def load_machine(
             errors (the position and orientation of their axis lines, before the motion).
         assembly_errors: True (every fixed joint), a list of fixed joints, or False.
         motions: ``{joint: {component or ISO name: degree}}``: polynomial error motions.
-        tables: ``{joint: CSV file}``: measured error motion tables.
+        tables: ``{joint: CSV file or list of CSV files}``: measured error motion tables
+            (several files of one unit are combined; see :func:`combine_tables`).
 
     Returns:
         The machine.

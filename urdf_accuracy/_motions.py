@@ -227,6 +227,46 @@ def read_error_table(
     )
 
 
+def combine_tables(tables: Sequence[ErrorTable]) -> ErrorTable:
+    """One table of a unit from several (say positioning and straightness measured apart).
+
+    Each component keeps its own piecewise-linear interpolation: the nodes are the union of
+    the files' positions, so the result is exactly each file's interpolation. The range is
+    the overlap of the files' ranges (outside it a component would be extrapolated).
+
+    Raises:
+        ErrorTableError: Two files give the same component, or the ranges do not overlap.
+    """
+    first = tables[0]
+    path = " + ".join(t.path for t in tables)
+    owner: dict[str, str] = {}
+    for t in tables:
+        for c in t.columns:
+            if c in owner:
+                raise ErrorTableError(
+                    path, f"component {c} of joint {t.joint!r} is in both {owner[c]} and {t.path}"
+                )
+            owner[c] = t.path
+    lower = max(t.lower for t in tables)
+    upper = min(t.upper for t in tables)
+    if not lower < upper:
+        raise ErrorTableError(
+            path,
+            f"the measured ranges of joint {first.joint!r} do not overlap; tables of one "
+            "unit are combined over their common range",
+        )
+    nodes = np.unique(np.concatenate([t.positions for t in tables]))
+    nodes = nodes[(nodes >= lower) & (nodes <= upper)]
+    nodes = np.unique(np.concatenate([[lower], nodes, [upper]]))
+    values = np.zeros((nodes.size, 6))
+    for t in tables:
+        for c in t.columns:
+            k = COMPONENTS.index(c)
+            values[:, k] = np.interp(nodes, t.positions, t.values[:, k])
+    columns = tuple(c for c in COMPONENTS if c in owner)
+    return ErrorTable(path, first.joint, first.linear, nodes, values, columns)
+
+
 def _is_float(text: str) -> bool:
     try:
         float(text)
@@ -356,8 +396,8 @@ def read_tables(
     """``{joint: ErrorTable}`` of the tables the description names, columns by ISO name."""
     out = {}
     for unit in units:
-        path = description.tables.get(unit.name)
-        if path is None:
+        paths = description.tables.get(unit.name)
+        if not paths:
             continue
         columns: dict[str, tuple[str, float]] = {}
         for p in motion:
@@ -365,5 +405,6 @@ def read_tables(
                 columns[p.component] = (p.component, 1.0)
                 if p.iso_name:
                     columns[p.iso_name] = (p.component, p.iso_sign)
-        out[unit.name] = read_error_table(path, unit.name, unit.is_linear, columns)
+        tables = [read_error_table(p, unit.name, unit.is_linear, columns) for p in paths]
+        out[unit.name] = tables[0] if len(tables) == 1 else combine_tables(tables)
     return out

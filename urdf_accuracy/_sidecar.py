@@ -17,7 +17,7 @@ table and key is optional; an unknown one is an error (a typo must not be silent
 
     [motions.X]                    # position-dependent error motions of unit X
     EYX = { polynomial = 2 }       # ISO name or component (dy) = its polynomial degree
-    table = "x_axis_errors.csv"    # a measured table (path relative to the sidecar)
+    table = "x_axis_errors.csv"    # a measured table (relative to the sidecar), or a list
 
     [cost.default]                 # cost of accuracy a exp(-x / b), per unit
     a = 1.2
@@ -108,7 +108,7 @@ class Sidecar:
         location: True, False, a tuple of units, or None (not said).
         assembly: True, False, a tuple of fixed joints, or None (not said).
         polynomials: ``{joint: {ISO name or component: degree}}``.
-        tables: ``{joint: CSV file}`` (resolved against the sidecar's folder).
+        tables: ``{joint: (CSV file, ...)}`` (resolved against the sidecar's folder).
         cost: ``{joint or "default": {"a": float, "b": m, "b_angle": rad}}`` as given.
         fma: The function -> motion -> unit tree.
     """
@@ -121,7 +121,7 @@ class Sidecar:
     location: bool | tuple[str, ...] | None = None
     assembly: bool | tuple[str, ...] | None = None
     polynomials: dict[str, dict[str, int]] = field(default_factory=dict)
-    tables: dict[str, Path] = field(default_factory=dict)
+    tables: dict[str, tuple[Path, ...]] = field(default_factory=dict)
     cost: dict[str, dict[str, float]] = field(default_factory=dict)
     fma: tuple[Function, ...] = ()
 
@@ -210,13 +210,14 @@ def read_sidecar(path: str | os.PathLike) -> Sidecar:
         _switch(path, errors["assembly"], "errors.assembly") if "assembly" in errors else None
     )
     polynomials: dict[str, dict[str, int]] = {}
-    tables: dict[str, Path] = {}
+    tables: dict[str, tuple[Path, ...]] = {}
     for joint, spec in _table(path, content.get("motions", {}), "motions", None).items():
         spec = _table(path, spec, f"motions.{joint}", None)
         for name, value in spec.items():
             key = f"motions.{joint}.{name}"
             if name == "table":
-                tables[joint] = path.parent / _string(path, value, key)
+                files = value if isinstance(value, list) and value else [value]
+                tables[joint] = tuple(path.parent / _string(path, f, key) for f in files)
                 continue
             if not isinstance(value, dict):
                 raise SidecarError(
