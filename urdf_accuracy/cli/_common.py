@@ -19,28 +19,105 @@ def add_machine_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("urdf", metavar="URDF", help="the machine's URDF file")
     parser.add_argument("--tool", metavar="FRAME", help="tool frame (default: found in the URDF)")
     parser.add_argument(
-        "--workpiece", metavar="FRAME", help="workpiece frame (default: a frame named like "
-        "workpiece/part, else the root link)"
+        "--workpiece",
+        metavar="FRAME",
+        help="workpiece frame (default: a frame named like workpiece/part, else the root link)",
     )
     parser.add_argument(
-        "--package-dir", metavar="DIR", action="append", default=[],
+        "--package-dir",
+        metavar="DIR",
+        action="append",
+        default=[],
         help="folder where package:// meshes are found (repeatable)",
+    )
+    group = parser.add_argument_group(
+        "machine description",
+        "beyond the URDF; these override the sidecar "
+        "<name>.accuracy.toml beside the URDF, which is read when it exists",
+    )
+    side = group.add_mutually_exclusive_group()
+    side.add_argument("--sidecar", metavar="TOML", help="the machine description file to read")
+    side.add_argument("--no-sidecar", action="store_true", help="read no sidecar")
+    group.add_argument(
+        "--axis",
+        metavar="JOINT=LETTER",
+        action="append",
+        default=[],
+        help="axis letter of a joint (X Y Z U V W linear, A B C rotary); repeatable",
+    )
+    group.add_argument(
+        "--location-errors",
+        action="store_true",
+        help="give every unit its location errors (axis line position and orientation)",
+    )
+    group.add_argument(
+        "--assembly-errors",
+        action="store_true",
+        help="give every fixed joint six assembly errors",
+    )
+    group.add_argument(
+        "--polynomial",
+        metavar="JOINT.MOTION=DEGREE",
+        action="append",
+        default=[],
+        help="a polynomial error motion, e.g. X.EYX=2 or X.dy=2; repeatable",
+    )
+    group.add_argument(
+        "--table",
+        metavar="JOINT=CSV",
+        action="append",
+        default=[],
+        help="a measured error table of a unit (CSV: position, then ISO columns); repeatable",
     )
 
 
 def add_pose_argument(parser: argparse.ArgumentParser) -> None:
     """``--q JOINT=VALUE`` pairs."""
     parser.add_argument(
-        "--q", metavar="JOINT=VALUE", action="append", default=[],
+        "--q",
+        metavar="JOINT=VALUE",
+        action="append",
+        default=[],
         help="joint position, with a unit (X=100mm, A3=30deg) or SI; repeatable; "
         "joints not given are at 0 (within their limits)",
     )
 
 
+def _pairs(values: Sequence[str], option: str, example: str) -> dict[str, str]:
+    out = {}
+    for pair in values:
+        name, sep, value = pair.partition("=")
+        if not sep or not name.strip() or not value.strip():
+            raise QuantityError(pair, f"{option} {pair!r}: write {example}")
+        out[name.strip()] = value.strip()
+    return out
+
+
 def machine_from_args(args: argparse.Namespace) -> Machine:
-    """Load the machine the arguments name."""
+    """Load the machine the arguments name (the description options are optional)."""
+    sidecar = False if getattr(args, "no_sidecar", False) else getattr(args, "sidecar", None)
+    motions: dict[str, dict[str, int]] = {}
+    for key, degree in _pairs(
+        getattr(args, "polynomial", []), "--polynomial", "JOINT.MOTION=DEGREE, e.g. X.EYX=2"
+    ).items():
+        joint, dot, motion = key.rpartition(".")
+        if not dot or not joint or not degree.isdigit():
+            raise QuantityError(
+                key, f"--polynomial {key}={degree}: write JOINT.MOTION=DEGREE, e.g. X.EYX=2"
+            )
+        motions.setdefault(joint, {})[motion] = int(degree)
     return load_machine(
-        args.urdf, tool=args.tool, workpiece=args.workpiece, package_dirs=args.package_dir
+        args.urdf,
+        tool=args.tool,
+        workpiece=args.workpiece,
+        package_dirs=args.package_dir,
+        sidecar=sidecar,
+        axis_letters=_pairs(getattr(args, "axis", []), "--axis", "JOINT=LETTER, e.g. j1=X") or None,
+        location_errors=True if getattr(args, "location_errors", False) else None,
+        assembly_errors=True if getattr(args, "assembly_errors", False) else None,
+        motions=motions or None,
+        tables=_pairs(getattr(args, "table", []), "--table", "JOINT=CSV, e.g. X=x_axis.csv")
+        or None,
     )
 
 
@@ -83,7 +160,9 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[object]]) -> str:
     """A plain text table, columns left-aligned."""
     cells = [[str(h) for h in headers]] + [[str(c) for c in row] for row in rows]
     widths = [max(len(row[i]) for row in cells) for i in range(len(headers))]
-    lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip() for row in cells]
+    lines = [
+        "  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip() for row in cells
+    ]
     lines.insert(1, "  ".join("-" * w for w in widths))
     return "\n".join(lines)
 
