@@ -198,3 +198,20 @@ def test_orientation_target_is_met(vmc):
     assert np.all(result.measures["orientation"] <= 30e-6 * (1 + 1e-12))
     assert np.all(result.pareto_front[:, 1] <= 20e-6 * (1 + 1e-12))
     assert result.reference_front[:, 1].max() <= 20e-6 * (1 + 1e-9)
+
+
+def test_sidecar_costs_are_the_defaults_and_assembly_joints_get_a_row():
+    hmc = load_machine(ROBOTS / "hmc_4axis.urdf")  # its sidecar: cost.default and cost.B
+    result = map_accuracy(
+        hmc, target="30um", pop=12, gen=2, poses=2, reference_levels=5, cost={"Y.dx": {"a": 7}}
+    )
+    a, b = result.settings["cost_a"], result.settings["cost_b"]
+    assert (a["X.dx"], b["X.dx"], b["X.da"]) == (1.0, pytest.approx(2e-6), pytest.approx(1e-5))
+    assert (a["B.dy"], b["B.dy"], b["B.db"]) == (2.0, pytest.approx(3e-6), pytest.approx(5e-6))
+    assert a["Y.dx"] == 7 and b["Y.dx"] == pytest.approx(2e-6)  # the user's entry wins
+    assert result.settings["cost_sidecar"].endswith("hmc_4axis.accuracy.toml")
+    head = load_machine(ROBOTS / "head_table_5axis.urdf")
+    result = map_accuracy(head, target="40um", pop=12, gen=2, poses=2, reference_levels=5)
+    owners = list(dict.fromkeys(p.unit for p in head.parameters))
+    assert [u.name for u in result.selected.units] == owners
+    assert sum(len(u.components) for u in result.selected.units) == len(head.parameters)

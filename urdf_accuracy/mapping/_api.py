@@ -80,7 +80,8 @@ def map_accuracy(
             and its formulas divide by the angles.
         cost: Tolerance: ``{"length": {"a": .., "b": ..}, "angle": {...}, "<joint>":
             {"length": {...}, "angle": {...}}, "<joint>.<component>": {"a": .., "b": ..}}``,
-            default a = 1, b = 10 um (lengths), 20 urad (angles). Paper: ``{"a": 1.2, "b":
+            over the machine's sidecar [cost] tables, over the defaults a = 1, b = 10 um
+            (lengths), 20 urad (angles). Paper: ``{"a": 1.2, "b":
             "1.6mm"}``.
         poses: Tolerance: the number of random poses (drawn with ``seed``) besides the corners
             of the joint limits, or the poses themselves ``[{joint: value}]``.
@@ -189,6 +190,11 @@ def map_accuracy(
     }
     extra: dict[str, object] = {}
     if formulation == "tolerance":
+        all_settings["cost_sidecar"] = (
+            str(machine.sidecar)
+            if getattr(machine, "sidecar", None) and sidecar_costs(machine)
+            else None
+        )
         all_settings.update(
             corners=corners,
             reference_levels=reference_levels,
@@ -268,6 +274,19 @@ def hypervolume_ratio(
     return ratio, (float(nadir[0]), float(nadir[1]))
 
 
+def sidecar_costs(machine: Machine) -> dict[str, tuple[float, float, float]]:
+    """``{unit: (a, b_length, b_angle)}`` from the machine's sidecar ``[cost]`` tables."""
+    lookup = getattr(machine, "cost_parameters", None)
+    out = {}
+    if lookup is None:
+        return out
+    for owner in dict.fromkeys(p.unit for p in machine.parameters):
+        found = lookup(owner)
+        if found is not None:
+            out[owner] = (float(found.a), float(found.b_length), float(found.b_angle))
+    return out
+
+
 def _length(value: object, name: str, source: str | None) -> float:
     try:
         number = parse_quantity(value, "length", name)
@@ -331,7 +350,9 @@ def _tolerance(machine, target, orientation_target, bounds, cost, poses, corners
             )
     limits = bounds_from_config(bounds, TOLERANCE_BOUNDS, source)
     parameters = machine.parameters
-    model = cost_model_from_config(parameters, cost, TOLERANCE_COST, source)
+    model = cost_model_from_config(
+        parameters, cost, TOLERANCE_COST, source, unit_defaults=sidecar_costs(machine)
+    )
     lower = np.array([limits[p.kind][0] for p in parameters])
     upper = np.array([limits[p.kind][1] for p in parameters])
     if isinstance(poses, (int, np.integer)) and not isinstance(poses, bool):

@@ -142,6 +142,7 @@ def cost_model_from_config(
     config: Mapping[str, object] | None,
     defaults: Mapping[str, tuple[float, float]],
     source: str | None = None,
+    unit_defaults: Mapping[str, tuple[float, float, float]] | None = None,
 ) -> CostModel:
     """The cost coefficients of every parameter.
 
@@ -153,6 +154,8 @@ def cost_model_from_config(
             angle (a bare number is SI); ``a`` a positive number.
         defaults: ``{kind: (a, b)}`` (b in SI).
         source: Where the configuration came from, named in errors.
+        unit_defaults: ``{unit: (a, b_length, b_angle)}`` (SI) over the kind defaults and
+            under ``config``, e.g. from the machine's sidecar.
 
     Raises:
         MappingConfigError: A non-positive or non-finite a or b, an unknown key.
@@ -188,6 +191,11 @@ def cost_model_from_config(
 
     kinds = np.array([p.kind for p in parameters])
     owners = np.array([p.unit for p in parameters])
+    for name, (unit_a, b_length, b_angle) in (unit_defaults or {}).items():
+        mask = owners == name
+        a[mask] = unit_a
+        b[mask & (kinds == "length")] = b_length
+        b[mask & (kinds == "angle")] = b_angle
     for kind in KINDS:
         if kind in config:
             apply(kinds == kind, entry(config.pop(kind), f"{kind} parameters", kind))

@@ -222,13 +222,14 @@ class ToleranceFormulation:
     def unit_table(self, t: np.ndarray) -> list[dict[str, object]]:
         """Per unit: its tolerances and its own worst-case share of the tool position error."""
         out = []
-        for unit in self.machine.units:
-            index = [k for k, p in enumerate(self.parameters) if p.unit == unit.name]
+        owners = list(dict.fromkeys(p.unit for p in self.parameters))  # units, assembly joints
+        for owner in owners:
+            index = [k for k, p in enumerate(self.parameters) if p.unit == owner]
             own = np.zeros_like(t)
             own[index] = t[index]
             out.append(
                 {
-                    "name": unit.name,
+                    "name": owner,
                     "components": {_component(self.parameters[k]): float(t[k]) for k in index},
                     "component_units": {
                         _component(self.parameters[k]): self.variable_units[k] for k in index
