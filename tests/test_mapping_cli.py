@@ -196,3 +196,14 @@ def test_progress_goes_to_stderr(monkeypatch, capsys):
     assert "\rNSGA-II: generation 1/30" in captured.err
     map_accuracy(PALLET, "paper", progress=False)
     assert capsys.readouterr().err == ""
+
+
+def test_cli_never_writes_over_a_measured_table(capsys):
+    # The measured sidecar names robots/table_table_5axis_X.csv: a CSV, like --out's files.
+    table = ROBOTS / "table_table_5axis_X.csv"
+    before = table.read_bytes()
+    sidecar = str(ROBOTS / "table_table_5axis_measured.accuracy.toml")
+    urdf = str(ROBOTS / "table_table_5axis.urdf")
+    assert main(["map", urdf, "--sidecar", sidecar, "--out", str(table), "--quiet"]) == 2
+    assert "is one of the input files" in capsys.readouterr().err
+    assert table.read_bytes() == before

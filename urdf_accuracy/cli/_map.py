@@ -121,13 +121,8 @@ def _pair(text: str | None, option: str) -> tuple[str, str] | None:
     return parts[0], parts[1]
 
 
-def run(args: argparse.Namespace) -> int:
-    """Run the subcommand."""
-    inputs = [Path(args.urdf)]
-    config: dict[str, object] = {}
-    if args.config:
-        config = read_mapping_config(args.config)
-        inputs.append(Path(args.config))
+def _check_not_inputs(args: argparse.Namespace, inputs: list[Path]) -> None:
+    """Refuse an output file that is one of the inputs (URDF, config, sidecar, tables)."""
     for option, name in (("--out", args.out), ("--plot", args.plot)):
         if name and any(Path(name).resolve() == p.resolve() for p in inputs):
             raise MappingConfigError(
@@ -135,6 +130,16 @@ def run(args: argparse.Namespace) -> int:
                 name,
                 "is one of the input files; give another file name (inputs are never overwritten)",
             )
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run the subcommand."""
+    inputs = [Path(args.urdf)]
+    config: dict[str, object] = {}
+    if args.config:
+        config = read_mapping_config(args.config)
+        inputs.append(Path(args.config))
+    _check_not_inputs(args, inputs)
     if args.out and Path(args.out).suffix.lower() not in (".json", ".csv"):
         raise MappingConfigError("--out", args.out, "give a file ending in .json or .csv")
     if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg", ".pdf"):
@@ -145,6 +150,11 @@ def run(args: argparse.Namespace) -> int:
         if pair is not None:
             bounds[kind] = pair
     machine = machine_from_args(args)
+    if machine.sidecar:
+        inputs.append(Path(machine.sidecar))
+    for files in machine.description.tables.values():
+        inputs += [Path(f) for f in files]
+    _check_not_inputs(args, inputs)
     result = map_accuracy(
         machine,
         args.formulation,
