@@ -138,6 +138,9 @@ def test_config_file_sets_cost_per_unit(tmp_path, vmc):
         ({"target": "5urad"}, MappingConfigError, r"an angle but a length"),
         ({"pop": 0}, MappingConfigError, r"population.*positive"),
         ({"select": "best"}, MappingConfigError, r"valid choices: knee, cheapest"),
+        ({"seed": -1}, MappingConfigError, r"seed: must be a whole number >= 0"),
+        ({"mutation_prob": 1.5}, MappingConfigError, r"mutation probability: must be a number"),
+        ({"crossover_eta": 0}, MappingConfigError, r"crossover eta: must be a positive"),
         ({"formulation": "magic"}, MappingConfigError, r"valid formulations: paper, tolerance"),
     ],
 )

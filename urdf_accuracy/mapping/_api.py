@@ -140,8 +140,10 @@ def map_accuracy(
         ("crossover probability", crossover_prob),
         ("mutation probability", mutation_prob),
     ):
-        if not 0.0 <= float(value) <= 1.0:
-            raise MappingConfigError(name, value, "must be between 0 and 1")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not 0 <= value <= 1:
+            raise MappingConfigError(name, value, "must be a number between 0 and 1")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise MappingConfigError("seed", seed, "must be a whole number >= 0")
     for name, value in (("crossover eta", crossover_eta), ("mutation eta", mutation_eta)):
         check_positive(value, name, None, None)
     settings = NsgaSettings(
