@@ -175,3 +175,41 @@ class ErrorsFileError(UrdfAccuracyError):
         self.path = str(path)
         self.reason = reason
         super().__init__(f"{self.path}: {reason}")
+
+
+class ResultFileError(UrdfAccuracyError):
+    """A mapping result file (``urdf-accuracy map --out x.json``) that cannot be used.
+
+    Attributes:
+        path: The file.
+        reason: What is wrong with it.
+    """
+
+    def __init__(self, path: str, reason: str):
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"{self.path}: {reason}")
+
+
+class ViewServerError(UrdfAccuracyError):
+    """The viewer's server cannot start.
+
+    Attributes:
+        port: The port asked for.
+    """
+
+    def __init__(self, port: int, reason: str):
+        self.port = port
+        super().__init__(f"cannot serve the view on 127.0.0.1:{port}: {reason}")
+
+
+class ViewOutputError(UrdfAccuracyError):
+    """The view's page cannot be written where asked (it would replace another file).
+
+    Attributes:
+        path: The file asked for.
+    """
+
+    def __init__(self, path: str, reason: str):
+        self.path = str(path)
+        super().__init__(f"{self.path}: {reason}")

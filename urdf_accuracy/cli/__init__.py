@@ -12,10 +12,10 @@ import warnings
 from collections.abc import Sequence
 
 from ..exceptions import UrdfAccuracyError
-from . import _info, _screw
+from . import _info, _screw, _view
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
-COMMANDS = (_info, _screw)
+COMMANDS = (_info, _screw, _view)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -1,0 +1,105 @@
+"""Nominal and perturbed placements of every link, for drawing the machine and its ghost.
+
+Placements are in the root link's frame (the bed, the machine coordinate system), as
+``pin.SE3``. The perturbation is exact and the same as :func:`perturbed_tool_placement`'s:
+unit j's error acts after its motion, ``oMj_actual = ... M_j X_j(q) exp6(eps_j)``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+
+import numpy as np
+import pinocchio as pin
+
+from .._machine import Machine
+
+
+def _config(machine: Machine, q: np.ndarray | Mapping[str, object] | None) -> np.ndarray:
+    if q is None or isinstance(q, Mapping):
+        return machine.configuration(q)
+    q = np.asarray(q, dtype=float)
+    if q.shape != (machine.model.nq,):
+        raise ValueError(f"a configuration vector has shape ({machine.model.nq},), got {q.shape}")
+    return q
+
+
+def _link_placements(machine: Machine, model: pin.Model, q: np.ndarray) -> dict[str, pin.SE3]:
+    return _placements(machine, *_kinematics(model, q))
+
+
+def _kinematics(model: pin.Model, q: np.ndarray) -> tuple[pin.Model, pin.Data]:
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    return model, data
+
+
+def _placements(machine: Machine, model: pin.Model, data: pin.Data) -> dict[str, pin.SE3]:
+    out = {}
+    for link in machine.links:
+        frame = model.getFrameId(link, pin.BODY)
+        out[link] = pin.SE3(data.oMf[frame])
+    return out
+
+
+def nominal_link_placements(
+    machine: Machine, q: np.ndarray | Mapping[str, object] | None = None
+) -> dict[str, pin.SE3]:
+    """Nominal placement of every link in the root frame.
+
+    Args:
+        machine: The machine.
+        q: A configuration vector (shape (nq,)), ``{joint: position}`` or None for home.
+
+    Returns:
+        ``{link: placement}`` for every link, in file order.
+    """
+    return _link_placements(machine, machine.model, _config(machine, q))
+
+
+def perturbed_link_placements(
+    machine: Machine,
+    errors: np.ndarray,
+    q: np.ndarray | Mapping[str, object] | None = None,
+    scale: float = 1.0,
+) -> dict[str, pin.SE3]:
+    """Exact placement of every link in the root frame with the units' errors applied.
+
+    Args:
+        machine: The machine.
+        errors: Error vector, shape (6n,), SI (see :func:`error_vector`).
+        q: A configuration vector (shape (nq,)), ``{joint: position}`` or None for home.
+        scale: Factor the errors are multiplied by first (to exaggerate them for a view).
+
+    Returns:
+        ``{link: placement}`` for every link, in file order. The machine's own model is
+        left unchanged.
+    """
+    return _placements(machine, *perturbed_kinematics(machine, errors, q, scale))
+
+
+def perturbed_kinematics(
+    machine: Machine,
+    errors: np.ndarray,
+    q: np.ndarray | Mapping[str, object] | None = None,
+    scale: float = 1.0,
+) -> tuple[pin.Model, pin.Data]:
+    """A perturbed copy of the machine's model and its data after forward kinematics.
+
+    ``data.oMf[frame_id]`` is then the exact placement of any frame (e.g. the tool's) in the
+    root frame with the errors × scale applied; see :func:`perturbed_link_placements`.
+    """
+    q = _config(machine, q)
+    eps = scale * np.asarray(errors, dtype=float).reshape(machine.n_units, 6)
+    model = machine.model
+    nominal = model.createData()
+    pin.forwardKinematics(model, nominal, q)
+    perturbed = pin.Model(model)
+    for unit, e in zip(machine.units, eps, strict=True):
+        if not np.any(e):
+            continue
+        j = unit.joint_id
+        placement = model.jointPlacements[j]
+        motion = placement.actInv(nominal.liMi[j])  # X_j(q)
+        perturbed.jointPlacements[j] = placement * motion * pin.exp6(e) * motion.inverse()
+    return _kinematics(perturbed, q)

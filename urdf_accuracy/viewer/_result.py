@@ -1,0 +1,113 @@
+"""Errors to show from a mapping result (``urdf-accuracy map --out result.json``).
+
+The result's ``"selected"`` design holds ``"variables"``: ``{<joint>.<component>: value}``.
+
+* Formulation ``tolerance``: the values are tolerances ``t_k >= 0`` in SI (m, rad). They are
+  shown as the errors of the signs that give the worst tool position error at the pose: the
+  workpiece axis i along which the first-order worst case ``sum_k |Jp_ik| t_k`` is largest
+  (Jp the tool-point Jacobian), and ``eps_k = sign(Jp_ik) t_k``.
+* Formulation ``paper``: the values are the paper's error values, lengths in mm and angles in
+  rad; they are converted to SI and shown as they are (the paper evaluates them as signed
+  errors, as ``robots/pallet_changer_errors.toml`` does).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from .._kinematics import error_jacobian, tool_placement, tool_point_jacobian
+from .._machine import Machine
+from ..exceptions import ResultFileError
+
+FORMULATIONS = ("paper", "tolerance")
+
+
+def read_result_file(path: str | os.PathLike) -> dict[str, object]:
+    """Read a mapping result JSON file.
+
+    Raises:
+        ResultFileError: Missing, not JSON, or not a JSON object.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ResultFileError(str(path), "no such file; give the JSON written by "
+                              "'urdf-accuracy map --out FILE.json'")
+    try:
+        content = json.loads(path.read_text(encoding="utf-8"))
+    except (ValueError, UnicodeDecodeError) as exc:
+        raise ResultFileError(str(path), f"is not JSON: {exc}") from None
+    if not isinstance(content, dict):
+        raise ResultFileError(str(path), "must hold a JSON object with 'formulation' and "
+                              "'selected'")
+    return content
+
+
+def errors_from_result(
+    machine: Machine,
+    result: Mapping[str, object] | str | os.PathLike,
+    q: Mapping[str, object] | None = None,
+) -> np.ndarray:
+    """The error vector (shape (6n,), SI) of a mapping result's selected design.
+
+    Args:
+        machine: The machine the result was computed for.
+        result: The result (a parsed JSON object) or the path of its JSON file.
+        q: The pose (``{joint: value}``), for the worst-case signs of ``tolerance``.
+
+    Returns:
+        The errors: see the module docstring for each formulation.
+
+    Raises:
+        ResultFileError: No ``formulation`` or ``selected.variables``, an unknown
+            formulation, a parameter the machine does not have, a value that is not a finite
+            number or a negative tolerance.
+    """
+    source = "the mapping result"
+    if not isinstance(result, Mapping):
+        source = str(result)
+        result = read_result_file(result)
+    formulation = result.get("formulation")
+    if formulation not in FORMULATIONS:
+        raise ResultFileError(
+            source, f"'formulation' is {formulation!r}; valid: {', '.join(FORMULATIONS)}"
+        )
+    selected = result.get("selected")
+    variables = selected.get("variables") if isinstance(selected, Mapping) else None
+    if not isinstance(variables, Mapping) or not variables:
+        raise ResultFileError(
+            source, "has no 'selected': {'variables': {parameter: value}} (the chosen design)"
+        )
+    by_name = {p.name: p for p in machine.parameters}
+    values = np.zeros(6 * machine.n_units)
+    for name, value in variables.items():
+        parameter = by_name.get(name)
+        if parameter is None:
+            valid = ", ".join(list(by_name)[:12])
+            raise ResultFileError(
+                source, f"parameter {name!r} of the selected design is not a parameter of "
+                f"machine {machine.name!r} (was the result computed for another machine?); "
+                f"valid: {valid}, ..."
+            )
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise ResultFileError(source, f"{name}: {value!r} is not a finite number")
+        if formulation == "paper" and parameter.kind == "length":
+            value = value * 1e-3  # mm -> m
+        values[parameter.index] = float(value)
+    if formulation == "paper":
+        return values
+    negative = [n for n, v in variables.items() if v < 0]
+    if negative:
+        raise ResultFileError(source, f"tolerances must be >= 0; negative: {', '.join(negative)}")
+    config = machine.configuration(q)
+    J = error_jacobian(machine, config)
+    Jp = tool_point_jacobian(J, np.asarray(tool_placement(machine, config).translation))
+    worst = np.abs(Jp) @ values
+    row = Jp[int(np.argmax(worst))]
+    signs = np.where(row < 0, -1.0, 1.0)
+    return signs * values

@@ -1,0 +1,180 @@
+"""``show``: draw a machine, its ghost and its error screw in meshcat; serve or save it."""
+
+from __future__ import annotations
+
+import os
+import time
+import webbrowser
+from collections.abc import Mapping
+from pathlib import Path
+
+import numpy as np
+
+from .._analysis import analyze_errors
+from .._machine import Machine
+from .._parameters import error_vector
+from ..exceptions import QuantityError, ViewOutputError
+from ._geometry import link_visuals
+from ._html import is_generated, page
+from ._scene import SceneInfo, draw_scene
+from ._window import RecordingWindow
+
+
+def _meshcat():
+    try:
+        import meshcat
+        import meshcat.geometry
+    except ImportError as exc:  # pragma: no cover - meshcat is a dependency
+        raise ImportError(
+            "the viewer needs meshcat (>= 0.3.2): pip install meshcat "
+            f"(import failed: {exc})"
+        ) from exc
+    return meshcat
+
+
+class View:
+    """A drawn view: its scene, its page, and the live server if one was started.
+
+    Attributes:
+        info: What the scene shows (figures in machine coordinates, the legend).
+        window: The recording window holding the commands (None when drawn into a
+            Visualizer given by the caller).
+        url: The live page's URL, or None when not served.
+        html_path: The static page written, or None.
+    """
+
+    def __init__(self, info: SceneInfo, window: RecordingWindow | None, title: str):
+        self.info = info
+        self.window = window
+        self.title = title
+        self.url: str | None = None
+        self.html_path: Path | None = None
+        self._server = None
+
+    def __repr__(self) -> str:
+        return f"View({self.title!r}, scale={self.info.scale:g}, url={self.url!r})"
+
+    def html(self) -> str:
+        """The self-contained static page (viewer script and scene inlined; opens offline)."""
+        if self.window is None:
+            raise ValueError("the view was drawn into a Visualizer given by the caller; its "
+                             "commands were not recorded")
+        return page(self.title, self.info.legend.html(), self.window.snapshot())
+
+    def save_html(self, path: str | os.PathLike) -> Path:
+        """Write the static page.
+
+        Raises:
+            ViewOutputError: The file exists and is not a page this viewer wrote, or its
+                folder does not exist.
+        """
+        path = Path(path)
+        if path.exists() and not is_generated(path):
+            raise ViewOutputError(
+                str(path), "exists and is not a page written by urdf-accuracy view; "
+                "not replacing it: choose another file name"
+            )
+        if not path.parent.is_dir():
+            raise ViewOutputError(str(path), f"folder {path.parent} does not exist")
+        path.write_text(self.html(), encoding="utf-8")
+        self.html_path = path
+        return path
+
+    def serve(self, port: int | None = None, open_browser: bool = False) -> str:
+        """Serve the live view on 127.0.0.1 in a background thread; returns the URL."""
+        from ._server import ViewServer
+
+        if self.window is None:
+            raise ValueError("the view was drawn into a Visualizer given by the caller")
+        if self._server is None:
+            self._server = ViewServer(self.window, self.title, self.info.legend.html)
+            self.url = self._server.start(port)
+        if open_browser:
+            webbrowser.open(self.url, new=2)
+        return self.url
+
+    def wait(self) -> None:
+        """Block until Ctrl-C, then stop the server."""
+        try:
+            while True:
+                time.sleep(0.2)
+        except KeyboardInterrupt:
+            pass
+        finally:
+            self.close()
+
+    def close(self) -> None:
+        """Stop the server, if any."""
+        if self._server is not None:
+            self._server.stop()
+            self._server = None
+            self.url = None
+
+
+def show(
+    machine: Machine,
+    errors: Mapping[str, object] | np.ndarray | None = None,
+    q: Mapping[str, object] | None = None,
+    scale: float | None = None,
+    *,
+    vis=None,
+    html: str | os.PathLike | None = None,
+    serve: bool | None = None,
+    open_browser: bool = False,
+    port: int | None = None,
+    unit_screws: bool = True,
+) -> View:
+    """Show the machine, nominal and perturbed, and its error screw in meshcat.
+
+    The scene (machine coordinates, the root link's frame): the link visuals at the pose; a
+    translucent orange ghost at the perturbed pose with the errors × ``scale`` (exact); the
+    tool and workpiece frames as triads; the error screw axis of the tool relative to the
+    workpiece (magenta) with a helix of its pitch showing the sense and the exaggerated
+    rotation and an arrow for the translation along it (a pure translation is one arrow);
+    each unit's own error screw (group ``unit_screws``). The camera frames the machine; the
+    legend with the figures is in the page.
+
+    Args:
+        machine: The machine.
+        errors: Named errors or an error vector (see :func:`error_vector`); None shows the
+            nominal machine.
+        q: Joint positions ``{joint: value}``; joints not given are at home.
+        scale: Exaggeration factor of the ghost and markers; None chooses a round one that
+            makes the largest displacement about 4 % of the machine's size.
+        vis: A ``meshcat.Visualizer`` to draw into (e.g. your own server's); None records the
+            scene for a page.
+        html: Write the self-contained static page there.
+        serve: Serve the live view on 127.0.0.1; default: when neither ``vis`` nor ``html``
+            is given.
+        open_browser: Open the live view in a browser.
+        port: The live server's port (default: the first free from 7000).
+        unit_screws: Draw each unit's own error screw.
+
+    Returns:
+        The view (``view.url``, ``view.info``; ``view.wait()`` blocks until Ctrl-C).
+
+    Raises:
+        QuantityError: A non-positive or non-finite scale.
+        ViewOutputError: ``html`` would replace a file this viewer did not write.
+        ImportError: meshcat is not installed.
+    """
+    meshcat = _meshcat()
+    if scale is not None and (not np.isfinite(scale) or scale <= 0):
+        raise QuantityError(scale, f"the scale must be a positive number, got {scale!r}", "scale")
+    eps = error_vector(machine, errors)
+    analysis = analyze_errors(machine, eps, q) if np.any(eps) else None
+    window = None
+    if vis is None:
+        window = RecordingWindow()
+        vis = meshcat.Visualizer(window=window)
+    visuals = link_visuals(machine)
+    info = draw_scene(vis, machine, visuals, analysis, scale, unit_screws,
+                      positions=machine.positions(q))
+    view = View(info, window, f"{machine.name} — urdf_accuracy view")
+    if html is not None:
+        view.save_html(html)
+    if serve is None:
+        serve = window is not None and html is None
+    if serve:
+        view.serve(port, open_browser)
+    return view

@@ -1,0 +1,45 @@
+"""A meshcat window that records the drawing commands instead of sending them to a server.
+
+``meshcat.Visualizer(window=RecordingWindow())`` draws into it; the recorded commands
+(msgpack bytes, as meshcat's own server sends them to the browser) make the static page and
+are what the live server sends to each browser that connects.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Callable
+
+
+class RecordingWindow:
+    """Records meshcat commands; calls listeners on each new one (from any thread).
+
+    Attributes:
+        packed: The commands in order, each as msgpack bytes.
+    """
+
+    def __init__(self) -> None:
+        self.packed: list[bytes] = []
+        self.listeners: list[Callable[[bytes], None]] = []
+        self._lock = threading.Lock()
+
+    def send(self, command) -> None:
+        """Record one meshcat command (SetObject, SetTransform, SetProperty, Delete)."""
+        import umsgpack
+
+        data = umsgpack.packb(command.lower())
+        with self._lock:
+            self.packed.append(data)
+            listeners = list(self.listeners)
+        for listener in listeners:
+            listener(data)
+
+    def snapshot(self) -> list[bytes]:
+        """The commands recorded so far."""
+        with self._lock:
+            return list(self.packed)
+
+    def clear(self) -> None:
+        """Forget the recorded commands."""
+        with self._lock:
+            self.packed.clear()
