@@ -6,6 +6,7 @@ first order, and maps an accuracy target onto the units' errors.
 """
 
 from ._analysis import ErrorAnalysis, analyze_errors
+from ._batch import ToolErrors, exp6_batch, tool_errors_exact
 from ._kinematics import (
     error_jacobian,
     error_jacobians,
@@ -50,13 +51,29 @@ from .viewer import (
     read_result_file,
     show,
 )
+from .workspace import (
+    Contributions,
+    ErrorMap,
+    MonteCarloResult,
+    contribution_ranking,
+    error_map,
+    grid_poses,
+    monte_carlo_check,
+    plot_error_screw,
+    read_allocation,
+    sample_poses,
+    worst_case_errors,
+    write_report,
+)
 
 __version__ = "0.1.0"
 
 __all__ = [
     "COMPONENTS",
     "AmbiguousFrame",
+    "Contributions",
     "ErrorAnalysis",
+    "ErrorMap",
     "ErrorParameter",
     "ErrorScrew",
     "ErrorsFileError",
@@ -67,9 +84,11 @@ __all__ = [
     "MachineFileNotFound",
     "MeshNotFoundWarning",
     "MetaActionUnit",
+    "MonteCarloResult",
     "ParameterNotFound",
     "QuantityError",
     "ResultFileError",
+    "ToolErrors",
     "UrdfAccuracyError",
     "UrdfAccuracyWarning",
     "UrdfStructureError",
@@ -77,24 +96,35 @@ __all__ = [
     "ViewOutputError",
     "ViewServerError",
     "analyze_errors",
+    "contribution_ranking",
     "error_jacobian",
     "error_jacobians",
+    "error_map",
     "error_twist",
     "error_vector",
     "errors_from_result",
     "errors_table",
+    "exp6_batch",
     "format_quantity",
+    "grid_poses",
     "load_errors",
     "load_machine",
+    "monte_carlo_check",
     "nominal_link_placements",
     "parse_quantity",
     "perturbed_link_placements",
     "perturbed_tool_placement",
+    "plot_error_screw",
+    "read_allocation",
     "read_errors_file",
     "read_result_file",
+    "sample_poses",
     "screw_from_twist",
     "show",
+    "tool_errors_exact",
     "tool_placement",
     "tool_point_jacobian",
     "twist_from_screw",
+    "worst_case_errors",
+    "write_report",
 ]

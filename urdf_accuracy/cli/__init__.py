@@ -12,10 +12,10 @@ import warnings
 from collections.abc import Sequence
 
 from ..exceptions import UrdfAccuracyError
-from . import _info, _screw, _view
+from . import _check, _errormap, _info, _report, _screw, _view
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
-COMMANDS = (_info, _screw, _view)
+COMMANDS = (_info, _screw, _errormap, _check, _report, _view)
 
 
 def build_parser() -> argparse.ArgumentParser:
