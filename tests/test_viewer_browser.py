@@ -1,0 +1,63 @@
+"""The static page in a real browser: headless Chromium renders the scene offline."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+from conftest import REPO, VMC
+
+import urdf_accuracy as ua
+from urdf_accuracy.viewer._scene import SCREW_RGB
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+pytestmark = pytest.mark.skipif(
+    CHROMIUM is None, reason="chromium is not installed (apt-get install chromium; .ci/run does)"
+)
+VMC_ERRORS = REPO / "robots" / "vmc_3axis_errors.toml"
+LEGEND_WIDTH = 360  # px: the legend panel on the left, which also shows the colours
+
+
+def screenshot(page, out, tmp_path):
+    """Render a page with headless Chromium (software WebGL, no network) to a PNG."""
+    command = [
+        CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu",
+        "--disable-background-networking", "--no-first-run", "--disable-component-update",
+        "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}",
+        # WebGL without a GPU: SwiftShader through ANGLE.
+        "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+        # Offline: every host name fails to resolve.
+        "--host-resolver-rules=MAP * ~NOTFOUND",
+        "--window-size=1280,800", "--virtual-time-budget=5000", f"--screenshot={out}",
+        page.as_uri(),
+    ]
+    subprocess.run(command, capture_output=True, timeout=120, check=False)
+    from PIL import Image
+
+    assert out.is_file(), "chromium wrote no screenshot"
+    return np.asarray(Image.open(out).convert("RGB")).astype(int)
+
+
+def colour_pixels(image, rgb, tolerance=40):
+    target = np.array([round(255 * c) for c in rgb])
+    return int(np.sum(np.all(np.abs(image - target) <= tolerance, axis=-1)))
+
+
+def test_static_page_renders_the_machine_and_the_screw_axis(tmp_path):
+    machine = ua.load_machine(VMC)
+    pose = {"X": "150mm", "Y": "-80mm", "Z": "200mm"}
+    with_errors = tmp_path / "errors.html"
+    nominal = tmp_path / "nominal.html"
+    ua.show(machine, ua.load_errors(machine, VMC_ERRORS), pose, html=with_errors)
+    ua.show(machine, None, pose, html=nominal)
+    shot = screenshot(with_errors, tmp_path / "errors.png", tmp_path)[:, LEGEND_WIDTH:]
+    plain = screenshot(nominal, tmp_path / "nominal.png", tmp_path)[:, LEGEND_WIDTH:]
+    # Not blank: the 3D view has the machine's many shades, not one background colour.
+    for image in (shot, plain):
+        assert image.std() > 20
+        assert len(np.unique(image.reshape(-1, 3) // 8, axis=0)) > 100
+    # The screw axis's magenta is there with errors, and not without them.
+    assert colour_pixels(shot, SCREW_RGB) > 300
+    assert colour_pixels(plain, SCREW_RGB) < 20
