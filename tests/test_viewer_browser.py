@@ -23,14 +23,23 @@ LEGEND_WIDTH = 360  # px: the legend panel on the left, which also shows the col
 def screenshot(page, out, tmp_path):
     """Render a page with headless Chromium (software WebGL, no network) to a PNG."""
     command = [
-        CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu",
-        "--disable-background-networking", "--no-first-run", "--disable-component-update",
-        "--disable-sync", f"--user-data-dir={tmp_path / 'profile'}",
+        CHROMIUM,
+        "--headless",
+        "--no-sandbox",
+        "--disable-gpu",
+        "--disable-background-networking",
+        "--no-first-run",
+        "--disable-component-update",
+        "--disable-sync",
+        f"--user-data-dir={tmp_path / 'profile'}",
         # WebGL without a GPU: SwiftShader through ANGLE.
-        "--use-angle=swiftshader", "--enable-unsafe-swiftshader",
+        "--use-angle=swiftshader",
+        "--enable-unsafe-swiftshader",
         # Offline: every host name fails to resolve.
         "--host-resolver-rules=MAP * ~NOTFOUND",
-        "--window-size=1280,800", "--virtual-time-budget=5000", f"--screenshot={out}",
+        "--window-size=1280,800",
+        "--virtual-time-budget=1000",
+        f"--screenshot={out}",
         page.as_uri(),
     ]
     subprocess.run(command, capture_output=True, timeout=120, check=False)

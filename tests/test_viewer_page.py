@@ -59,10 +59,16 @@ def test_page_never_replaces_a_file_it_did_not_write(tmp_path, vmc):
 
 def _result(tmp_path, formulation, variables, name="map.json"):
     path = tmp_path / name
-    path.write_text(json.dumps({
-        "formulation": formulation, "settings": {}, "front": [],
-        "selected": {"objectives": {}, "variables": variables, "units": []},
-    }))
+    path.write_text(
+        json.dumps(
+            {
+                "formulation": formulation,
+                "settings": {},
+                "front": [],
+                "selected": {"objectives": {}, "variables": variables, "units": []},
+            }
+        )
+    )
     return path
 
 
@@ -80,8 +86,14 @@ def test_paper_result_is_converted_from_mm(tmp_path, pallet):
 
 
 def test_tolerance_result_takes_the_worst_signs(tmp_path, vmc):
-    tolerances = {"X.dy": 4e-6, "X.dg": 1e-5, "Y.dx": 3e-6, "Y.da": 2e-5, "Z.db": 1.5e-5,
-                  "Z.dz": 2e-6}
+    tolerances = {
+        "X.dy": 4e-6,
+        "X.dg": 1e-5,
+        "Y.dx": 3e-6,
+        "Y.da": 2e-5,
+        "Z.db": 1.5e-5,
+        "Z.dz": 2e-6,
+    }
     pose = {"X": "100mm", "Y": "50mm", "Z": "300mm"}
     errors = ua.errors_from_result(vmc, _result(tmp_path, "tolerance", tolerances), pose)
     np.testing.assert_allclose(np.abs(errors), np.abs(ua.error_vector(vmc, tolerances)))
@@ -92,22 +104,38 @@ def test_tolerance_result_takes_the_worst_signs(tmp_path, vmc):
     names = list(tolerances)
     best = best_first = 0.0
     for signs in itertools.product((-1.0, 1.0), repeat=len(names)):
-        vertex = ua.error_vector(vmc, {n: s * tolerances[n] for n, s in zip(names, signs)})
+        vertex = ua.error_vector(
+            vmc, {n: s * tolerances[n] for n, s in zip(names, signs, strict=True)}
+        )
         a = ua.analyze_errors(vmc, vertex, pose)
         best = max(best, np.max(np.abs(a.tool_position_error)))
         best_first = max(best_first, np.max(np.abs(a.tool_position_error_first_order)))
     chosen = ua.analyze_errors(vmc, errors, pose)
-    assert np.max(np.abs(chosen.tool_position_error_first_order)) == pytest.approx(best_first, rel=1e-12)
+    assert np.max(np.abs(chosen.tool_position_error_first_order)) == pytest.approx(
+        best_first, rel=1e-12
+    )
     assert np.max(np.abs(chosen.tool_position_error)) == pytest.approx(best, rel=1e-4)
 
 
-@pytest.mark.parametrize("content,match", [
-    ({"formulation": "other", "selected": {"variables": {"X.dx": 1e-6}}}, "valid: paper, tolerance"),
-    ({"formulation": "tolerance"}, "has no 'selected'"),
-    ({"formulation": "tolerance", "selected": {"variables": {"W.dx": 1e-6}}}, "'W.dx'.*not a parameter"),
-    ({"formulation": "tolerance", "selected": {"variables": {"X.dx": -1e-6}}}, "must be >= 0"),
-    ({"formulation": "tolerance", "selected": {"variables": {"X.dx": "5um"}}}, "not a finite number"),
-])
+@pytest.mark.parametrize(
+    "content,match",
+    [
+        (
+            {"formulation": "other", "selected": {"variables": {"X.dx": 1e-6}}},
+            "valid: paper, tolerance",
+        ),
+        ({"formulation": "tolerance"}, "has no 'selected'"),
+        (
+            {"formulation": "tolerance", "selected": {"variables": {"W.dx": 1e-6}}},
+            "'W.dx'.*not a parameter",
+        ),
+        ({"formulation": "tolerance", "selected": {"variables": {"X.dx": -1e-6}}}, "must be >= 0"),
+        (
+            {"formulation": "tolerance", "selected": {"variables": {"X.dx": "5um"}}},
+            "not a finite number",
+        ),
+    ],
+)
 def test_bad_result_files(tmp_path, vmc, content, match):
     path = tmp_path / "bad.json"
     path.write_text(json.dumps(content))
@@ -139,9 +167,7 @@ def test_live_server_binds_loopback_and_sends_the_scene(vmc):
         async def receive() -> list[bytes]:
             import tornado.websocket
 
-            ws = await tornado.websocket.websocket_connect(
-                view.url.replace("http", "ws") + "ws"
-            )
+            ws = await tornado.websocket.websocket_connect(view.url.replace("http", "ws") + "ws")
             messages = []
             for _ in view.window.snapshot():
                 messages.append(await asyncio.wait_for(ws.read_message(), 10))
@@ -178,18 +204,33 @@ def test_cli_writes_the_static_page(tmp_path, capsys):
 def test_cli_result_and_scale(tmp_path, capsys):
     result = _result(tmp_path, "tolerance", {"X.dy": 4e-6, "Y.da": 2e-5})
     out = tmp_path / "v.html"
-    code = main(["view", str(VMC), "--result", str(result), "--scale", "500", "--q", "X=100mm",
-                 "--html", str(out)])
+    code = main(
+        [
+            "view",
+            str(VMC),
+            "--result",
+            str(result),
+            "--scale",
+            "500",
+            "--q",
+            "X=100mm",
+            "--html",
+            str(out),
+        ]
+    )
     assert code == 0
     assert "errors × 500" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("args,match", [
-    (["--scale", "-3"], "--scale -3: give a positive factor"),
-    (["--errors", "missing.toml"], "missing.toml: no such file"),
-    (["--q", "X=5m"], "outside the joint limits"),
-    (["--result", "missing.json"], "missing.json: no such file"),
-])
+@pytest.mark.parametrize(
+    "args,match",
+    [
+        (["--scale", "-3"], "--scale -3: give a positive factor"),
+        (["--errors", "missing.toml"], "missing.toml: no such file"),
+        (["--q", "X=5m"], "outside the joint limits"),
+        (["--result", "missing.json"], "missing.json: no such file"),
+    ],
+)
 def test_cli_bad_input_is_one_line(tmp_path, capsys, args, match):
     code = main(["view", str(VMC), "--html", str(tmp_path / "v.html"), *args])
     err = capsys.readouterr().err
@@ -207,9 +248,23 @@ def test_cli_errors_and_result_exclude_each_other(capsys):
 def test_cli_serves_until_ctrl_c():
     env = dict(os.environ, PYTHONPATH=str(REPO))
     process = subprocess.Popen(
-        [sys.executable, "-m", "urdf_accuracy", "view", str(VMC), "--errors", str(VMC_ERRORS),
-         "--no-browser", "--port", "0"],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, cwd=REPO,
+        [
+            sys.executable,
+            "-m",
+            "urdf_accuracy",
+            "view",
+            str(VMC),
+            "--errors",
+            str(VMC_ERRORS),
+            "--no-browser",
+            "--port",
+            "0",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        cwd=REPO,
     )
     try:
         url = None

@@ -11,7 +11,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import umsgpack
-from conftest import PALLET, PALLET_ERRORS, REPO, VMC, SHARED_URDF
+from conftest import PALLET, PALLET_ERRORS, REPO, SHARED_URDF, VMC
 from viewer_helpers import ROOT, FakeWindow, objects, placement, properties, transforms
 
 import urdf_accuracy as ua
@@ -48,7 +48,9 @@ def test_screw_axis_passes_through_the_computed_point_along_the_computed_directi
     direction = oMw.rotation @ (w / np.linalg.norm(w))
 
     rod = placement(window, f"{ROOT}/error_screw/axis")
-    assert objects(window)[f"{ROOT}/error_screw/axis"]["geometries"][0]["type"] == "CylinderGeometry"
+    assert (
+        objects(window)[f"{ROOT}/error_screw/axis"]["geometries"][0]["type"] == "CylinderGeometry"
+    )
     along, centre = rod[:3, 1], rod[:3, 3]
     np.testing.assert_allclose(along, direction, atol=1e-9)
     # The computed point lies on the drawn line.
@@ -99,8 +101,9 @@ def test_pure_translation_draws_an_arrow_and_no_axis_line(vmc):
     oMw = frame_placement(vmc, "workpiece", VMC_POSE)
     arrow = placement(window, f"{ROOT}/error_screw/translation")
     np.testing.assert_allclose(arrow[:3, 1], oMw.rotation @ v / np.linalg.norm(v), atol=1e-9)
-    np.testing.assert_allclose(arrow[:3, 3], frame_placement(vmc, "tool", VMC_POSE).translation,
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        arrow[:3, 3], frame_placement(vmc, "tool", VMC_POSE).translation, atol=1e-12
+    )
     shaft = drawn[f"{ROOT}/error_screw/translation/shaft"]["geometries"][0]["height"]
     head = drawn[f"{ROOT}/error_screw/translation/head"]["geometries"][0]["height"]
     assert shaft + head == pytest.approx(scale * np.linalg.norm(v), rel=1e-9)
@@ -111,7 +114,7 @@ def test_pure_translation_draws_an_arrow_and_no_axis_line(vmc):
 
 def test_unit_screws_are_a_group_with_each_units_own_axis(pallet):
     errors = ua.load_errors(pallet, PALLET_ERRORS)
-    window, view = draw(pallet, errors)
+    window, _ = draw(pallet, errors)
     drawn = objects(window)
     for unit in pallet.units:
         path = f"{ROOT}/unit_screws/{unit.name}/axis"
@@ -136,8 +139,11 @@ def test_helix_has_the_screws_sense_and_pitch():
     for k, p in enumerate(points):
         angle = sweep * k / 24
         # Rodrigues: the start point turned by +angle about s, plus pitch * angle along s.
-        turned = (start * math.cos(angle) + np.cross(s, start) * math.sin(angle)
-                  + s * np.dot(s, start) * (1 - math.cos(angle)))
+        turned = (
+            start * math.cos(angle)
+            + np.cross(s, start) * math.sin(angle)
+            + s * np.dot(s, start) * (1 - math.cos(angle))
+        )
         np.testing.assert_allclose(p, centre + turned + pitch * angle * s, atol=1e-12)
     assert np.dot(start, s) == pytest.approx(0.0, abs=1e-12)
     assert np.linalg.norm(start) == pytest.approx(radius)
@@ -150,7 +156,11 @@ def _urdf_corners(path, machine, q):
         T = frame_placement(machine, link.get("name"), q)
         for visual in link.findall("visual"):
             origin = visual.find("origin")
-            xyz = np.array([float(x) for x in origin.get("xyz").split()]) if origin is not None else np.zeros(3)
+            xyz = (
+                np.array([float(x) for x in origin.get("xyz").split()])
+                if origin is not None
+                else np.zeros(3)
+            )
             box, cyl = visual.find("geometry/box"), visual.find("geometry/cylinder")
             if box is not None:
                 half = np.array([float(x) for x in box.get("size").split()]) / 2
@@ -162,12 +172,16 @@ def _urdf_corners(path, machine, q):
     return np.array(out)
 
 
-@pytest.mark.parametrize("path,errors_file,pose", [
-    (VMC, VMC_ERRORS, VMC_POSE), (PALLET, PALLET_ERRORS, None),
-])
+@pytest.mark.parametrize(
+    "path,errors_file,pose",
+    [
+        (VMC, VMC_ERRORS, VMC_POSE),
+        (PALLET, PALLET_ERRORS, None),
+    ],
+)
 def test_camera_frames_the_machine(path, errors_file, pose):
     machine = ua.load_machine(path)
-    window, view = draw(machine, ua.load_errors(machine, errors_file), pose)
+    window, _ = draw(machine, ua.load_errors(machine, errors_file), pose)
     corners = _urdf_corners(path, machine, pose)
     centre = (corners.min(axis=0) + corners.max(axis=0)) / 2
     # The scene is shifted so that the machine's centre is at the camera's target (the origin).
@@ -183,7 +197,9 @@ def test_camera_frames_the_machine(path, errors_file, pose):
         angles.append(math.acos(np.clip(np.dot(ray, to_target), -1, 1)))
     assert max(angles) < half_fov  # every corner in view (vertical field of view)
     assert max(angles) > 0.6 * half_fov  # and the machine fills it: not a speck
-    assert camera["near"] < np.linalg.norm(eye) - 0.5 * np.linalg.norm(corners.max(0) - corners.min(0))
+    assert camera["near"] < np.linalg.norm(eye) - 0.5 * np.linalg.norm(
+        corners.max(0) - corners.min(0)
+    )
 
 
 def test_default_scale_makes_the_displacement_visible(vmc):
@@ -194,17 +210,14 @@ def test_default_scale_makes_the_displacement_visible(vmc):
     corners = _urdf_corners(VMC, vmc, VMC_POSE)
     size = np.linalg.norm(corners.max(0) - corners.min(0))
     # Displacement of the tool tip (the farthest point of the tool chain) in the ghost.
-    tool = placement(window, f"{ROOT}/ghost/tool")[:3, 3] - placement(window, f"{ROOT}/machine/tool")[:3, 3]
-    largest = 0.0
-    for link in vmc.links:
-        key = f"{ROOT}/ghost/{link}"
-        if key in transforms(window):
-            for signs in ([0, 0, 0],):
-                a = placement(window, key) @ np.r_[signs, 1]
-                b = placement(window, f"{ROOT}/machine/{link}") @ np.r_[signs, 1]
-                largest = max(largest, np.linalg.norm(a - b))
-    assert 0 < np.linalg.norm(tool) <= 0.04 * size * 1.0001
-    assert largest >= 0.04 * size / 10  # within the round-down of 1-2-5 steps and lever arms
+    tool = (
+        placement(window, f"{ROOT}/ghost/tool")[:3, 3]
+        - placement(window, f"{ROOT}/machine/tool")[:3, 3]
+    )
+    # The default aims the largest displacement of any visual corner at 4 % of the size and
+    # rounds the factor down to 1-2-5 steps: the tool tip moves by at most that, and at
+    # least a tenth of it (the tip is not the farthest point from every rotation).
+    assert 0.04 * size / 10 <= np.linalg.norm(tool) <= 0.04 * size * 1.0001
     assert f"× {scale:g}" in view.info.legend.text()
 
 
@@ -250,7 +263,7 @@ def test_meshes_are_resolved_and_a_missing_mesh_gets_a_stand_in(tmp_path):
     urdf.write_text(
         '<?xml version="1.0"?><robot name="m">'
         '<link name="base"><visual><geometry><mesh filename="package://mypkg/meshes/gone.stl"/>'
-        '</geometry></visual></link>'
+        "</geometry></visual></link>"
         '<link name="slide"><visual><geometry><mesh filename="package://mypkg/meshes/slide.stl" '
         'scale="2 2 2"/></geometry></visual></link>'
         '<joint name="X" type="prismatic"><parent link="base"/><child link="slide"/>'
@@ -260,7 +273,7 @@ def test_meshes_are_resolved_and_a_missing_mesh_gets_a_stand_in(tmp_path):
         warnings.simplefilter("ignore", ua.MeshNotFoundWarning)
         machine = ua.load_machine(urdf)
     with pytest.warns(ua.MeshNotFoundWarning, match=r"gone\.stl \(link 'base': not found\)"):
-        window, view = draw(machine, {"X.dy": "5um"})
+        window, _ = draw(machine, {"X.dy": "5um"})
     drawn = objects(window)
     stand_in = drawn[f"{ROOT}/machine/base/0"]
     assert stand_in["geometries"][0]["type"] == "BoxGeometry"
@@ -281,8 +294,14 @@ def test_real_urdf_without_its_meshes_draws_stand_ins():
     with pytest.warns(ua.MeshNotFoundWarning, match="stand-in"):
         window, view = draw(machine, errors)
     assert view.info.screw_direction is not None
-    assert sum(o["geometries"][0]["type"] == "BoxGeometry" for p, o in objects(window).items()
-               if "/machine/" in p) >= 1
+    assert (
+        sum(
+            o["geometries"][0]["type"] == "BoxGeometry"
+            for p, o in objects(window).items()
+            if "/machine/" in p
+        )
+        >= 1
+    )
 
 
 def test_bad_scale_is_refused(vmc):

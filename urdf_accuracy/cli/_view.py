@@ -14,7 +14,8 @@ from ._common import add_machine_arguments, add_pose_argument, machine_from_args
 def register(subparsers: argparse._SubParsersAction) -> None:
     """Add the subcommand."""
     parser = subparsers.add_parser(
-        "view", help="show the machine, its perturbed ghost and its error screw in a browser",
+        "view",
+        help="show the machine, its perturbed ghost and its error screw in a browser",
         description="Show the machine in a browser (meshcat): the nominal pose, a translucent "
         "ghost of the perturbed pose with the errors exaggerated, the tool and workpiece "
         "frames, the error screw axis of the tool and each unit's own error screw, with a "
@@ -24,27 +25,34 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     add_machine_arguments(parser)
     source = parser.add_mutually_exclusive_group()
     source.add_argument(
-        "--errors", metavar="FILE",
+        "--errors",
+        metavar="FILE",
         help="JSON or TOML of joint errors (X.dy or ISO 230-1 names, values with units)",
     )
     source.add_argument(
-        "--result", metavar="MAP.json",
+        "--result",
+        metavar="MAP.json",
         help="a mapping result (urdf-accuracy map --out MAP.json): shows its selected design "
         "(tolerances as errors of the signs that give the worst tool position error)",
     )
     add_pose_argument(parser)
     parser.add_argument(
-        "--scale", metavar="N", type=float,
+        "--scale",
+        metavar="N",
+        type=float,
         help="exaggeration of the errors in the ghost and markers (default: a round factor "
         "making the largest displacement about 4%% of the machine's size)",
     )
     parser.add_argument(
-        "--html", metavar="OUT.html",
+        "--html",
+        metavar="OUT.html",
         help="write a self-contained page that opens offline (no server) and exit",
     )
     parser.add_argument("--no-browser", action="store_true", help="do not open a browser")
     parser.add_argument(
-        "--port", metavar="N", type=int,
+        "--port",
+        metavar="N",
+        type=int,
         help="port of the server on 127.0.0.1 (default: the first free from 7000)",
     )
     parser.add_argument(
@@ -66,14 +74,19 @@ def run(args: argparse.Namespace) -> int:
         errors = errors_from_result(machine, args.result, pose)
     serve = args.html is None
     view = show(
-        machine, errors, pose, args.scale, html=args.html, serve=serve,
-        open_browser=serve and not args.no_browser, port=args.port,
+        machine,
+        errors,
+        pose,
+        args.scale,
+        html=args.html,
+        serve=serve,
+        open_browser=serve and not args.no_browser,
+        port=args.port,
         unit_screws=not args.no_unit_screws,
     )
     print(view.info.legend.text())
     if not serve:
-        print(f"\nwrote {view.html_path} (self-contained; open it in a browser, no server "
-              "needed)")
+        print(f"\nwrote {view.html_path} (self-contained; open it in a browser, no server needed)")
         return 0
     print(f"\nview at {view.url}  (serving on 127.0.0.1 only; Ctrl-C to stop)", flush=True)
     view.wait()

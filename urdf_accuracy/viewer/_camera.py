@@ -1,5 +1,4 @@
-"""Framing: the scene's bounds, and the camera, grid and axes set so that the machine fills
-the view when the page opens.
+"""Framing: the camera, grid and axes set so that the machine fills the view on opening.
 
 meshcat's orbit camera looks at the world origin from (3, 0, 1) m. The scene is drawn in a
 group translated by ``-centre`` so that the machine's centre is at that origin; the camera is
@@ -41,9 +40,10 @@ def nice(value: float) -> float:
 
 
 def view_direction(avoid: np.ndarray | None = None) -> np.ndarray:
-    """The unit direction the camera looks from: :data:`VIEW_FROM`, turned away from a line
-    direction ``avoid`` (the error screw axis) when it is nearly along it, so that the line
-    is seen broadside rather than end-on.
+    """The unit direction the camera looks from.
+
+    It is :data:`VIEW_FROM`, turned away from a line direction ``avoid`` (the error screw
+    axis) when it is nearly along it, so that the line is seen broadside rather than end-on.
     """
     d = VIEW_FROM / np.linalg.norm(VIEW_FROM)
     if avoid is not None and np.linalg.norm(avoid) > 0:
@@ -60,8 +60,10 @@ def view_direction(avoid: np.ndarray | None = None) -> np.ndarray:
 def camera_position(
     radius: float, aspect: float = 16 / 9, avoid: np.ndarray | None = None
 ) -> np.ndarray:
-    """Camera position relative to the centre (machine coordinates, m) fitting a sphere of
-    the given radius in the view (vertical field of view :data:`FOV_DEG`).
+    """Camera position relative to the centre (machine coordinates, m).
+
+    It fits a sphere of the given radius in the view (vertical field of view
+    :data:`FOV_DEG`), looking from :func:`view_direction`.
     """
     half = math.radians(FOV_DEG) / 2
     half = min(half, math.atan(math.tan(half) * aspect))
@@ -76,7 +78,8 @@ def frame_scene(
 
     Args:
         vis: The root Visualizer.
-        low, high: The machine's bounds in machine coordinates (m).
+        low: The machine's lower bounds in machine coordinates (m), shape (3,).
+        high: Its upper bounds (m), shape (3,).
         avoid: A direction not to look along (the error screw axis), or None.
 
     Returns:

@@ -105,8 +105,11 @@ def link_visuals(machine: Machine, stand_in_size: float = 0.05) -> list[LinkVisu
     import yourdfpy
 
     urdf = yourdfpy.URDF.load(
-        str(machine.path), build_scene_graph=False, load_meshes=False,
-        build_collision_scene_graph=False, load_collision_meshes=False,
+        str(machine.path),
+        build_scene_graph=False,
+        load_meshes=False,
+        build_collision_scene_graph=False,
+        load_collision_meshes=False,
     )
     materials = {
         m.name: tuple(float(c) for c in m.color.rgba)
@@ -134,8 +137,11 @@ def link_visuals(machine: Machine, stand_in_size: float = 0.05) -> list[LinkVisu
             elif geometry.mesh is not None:
                 name = geometry.mesh.filename
                 scale = geometry.mesh.scale
-                scale = np.ones(3) if scale is None else np.broadcast_to(
-                    np.asarray(scale, float), (3,)).copy()
+                scale = (
+                    np.ones(3)
+                    if scale is None
+                    else np.broadcast_to(np.asarray(scale, float), (3,)).copy()
+                )
                 found = machine.meshes.get(name) or resolve_mesh(
                     name, Path(machine.path).parent, machine.package_dirs
                 )
@@ -146,12 +152,22 @@ def link_visuals(machine: Machine, stand_in_size: float = 0.05) -> list[LinkVisu
                         + ("not found" if found is None else f"format .{suffix} cannot be drawn")
                         + ")"
                     )
-                    out.append(LinkVisual(
-                        link.name, index, "stand_in", np.full(3, stand_in_size), origin,
-                        STAND_IN_RGBA, None, name,
-                    ))
+                    out.append(
+                        LinkVisual(
+                            link.name,
+                            index,
+                            "stand_in",
+                            np.full(3, stand_in_size),
+                            origin,
+                            STAND_IN_RGBA,
+                            None,
+                            name,
+                        )
+                    )
                 else:
-                    out.append(LinkVisual(link.name, index, "mesh", scale, origin, rgba, found, name))
+                    out.append(
+                        LinkVisual(link.name, index, "mesh", scale, origin, rgba, found, name)
+                    )
     if problems:
         warnings.warn(
             f"{machine.path}: {len(problems)} mesh(es) cannot be drawn and are shown as "

@@ -18,7 +18,8 @@ GENERATOR = "urdf_accuracy viewer"
 
 _STYLE = """
 html, body { height: 100%; }
-body { margin: 0; background: linear-gradient(#f7f8fb, #c9ced8); font-family: system-ui, -apple-system, "Segoe UI", sans-serif; }
+body { margin: 0; background: linear-gradient(#f7f8fb, #c9ced8);
+  font-family: system-ui, -apple-system, "Segoe UI", sans-serif; }
 #meshcat-pane { width: 100vw; height: 100vh; overflow: hidden; }
 #legend { position: absolute; left: 12px; top: 12px; width: 330px; max-height: calc(100vh - 24px);
   overflow: auto; background: rgba(255, 255, 255, 0.92); border-radius: 8px;
@@ -81,7 +82,7 @@ def page(
         run += "viewer.connect('ws://' + location.host + '/ws');\n"
     escaped_title = title.replace("&", "&amp;").replace("<", "&lt;")
     return (
-        "<!DOCTYPE html>\n<html>\n<head>\n<meta charset=\"utf-8\">\n"
+        '<!DOCTYPE html>\n<html>\n<head>\n<meta charset="utf-8">\n'
         f'<meta name="generator" content="{GENERATOR}">\n'
         f"<title>{escaped_title}</title>\n<style>{_STYLE}</style>\n</head>\n<body>\n"
         '<div id="meshcat-pane"></div>\n'

@@ -101,17 +101,22 @@ def build_legend(
         scale: The exaggeration factor of the ghost and the markers.
         key: The colour key.
         grid_cell: The grid's square (m).
+        positions: The pose when there is no analysis (default: home).
     """
-    title = (f"{machine.name}: tool '{machine.tool}' relative to workpiece "
-             f"'{machine.workpiece}'")
+    title = f"{machine.name}: tool '{machine.tool}' relative to workpiece '{machine.workpiece}'"
     if analysis is not None:
         positions = analysis.positions
     elif positions is None:
         positions = machine.positions()
     rows = [("pose", _pose(machine, positions))]
     if analysis is not None and not analysis.screw.is_zero:
-        rows.append(("frame", f"vectors in the workpiece frame '{machine.workpiece}'; the "
-                     "axis point is the one nearest its origin"))
+        rows.append(
+            (
+                "frame",
+                f"vectors in the workpiece frame '{machine.workpiece}'; the "
+                "axis point is the one nearest its origin",
+            )
+        )
     if analysis is None or analysis.screw.is_zero:
         rows.append(("errors", "none given: the nominal machine"))
     else:
@@ -133,8 +138,10 @@ def build_legend(
             ]
         error = analysis.tool_position_error
         rows += [
-            ("tool position error", f"|dp| = {_um(float(np.linalg.norm(error)))}, "
-             f"dp = {_vec(error, 1e-6)} µm"),
+            (
+                "tool position error",
+                f"|dp| = {_um(float(np.linalg.norm(error)))}, dp = {_vec(error, 1e-6)} µm",
+            ),
             ("tool orientation error", _angle(analysis.orientation_error)),
         ]
     rows.append(("grid", f"{grid_cell * 1e3:g} mm squares"))

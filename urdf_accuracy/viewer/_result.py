@@ -36,15 +36,17 @@ def read_result_file(path: str | os.PathLike) -> dict[str, object]:
     """
     path = Path(path)
     if not path.is_file():
-        raise ResultFileError(str(path), "no such file; give the JSON written by "
-                              "'urdf-accuracy map --out FILE.json'")
+        raise ResultFileError(
+            str(path), "no such file; give the JSON written by 'urdf-accuracy map --out FILE.json'"
+        )
     try:
         content = json.loads(path.read_text(encoding="utf-8"))
     except (ValueError, UnicodeDecodeError) as exc:
         raise ResultFileError(str(path), f"is not JSON: {exc}") from None
     if not isinstance(content, dict):
-        raise ResultFileError(str(path), "must hold a JSON object with 'formulation' and "
-                              "'selected'")
+        raise ResultFileError(
+            str(path), "must hold a JSON object with 'formulation' and 'selected'"
+        )
     return content
 
 
@@ -90,11 +92,13 @@ def errors_from_result(
         if parameter is None:
             valid = ", ".join(list(by_name)[:12])
             raise ResultFileError(
-                source, f"parameter {name!r} of the selected design is not a parameter of "
+                source,
+                f"parameter {name!r} of the selected design is not a parameter of "
                 f"machine {machine.name!r} (was the result computed for another machine?); "
-                f"valid: {valid}, ..."
+                f"valid: {valid}, ...",
             )
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        number = isinstance(value, (int, float)) and not isinstance(value, bool)
+        if not number or not math.isfinite(value):
             raise ResultFileError(source, f"{name}: {value!r} is not a finite number")
         if formulation == "paper" and parameter.kind == "length":
             value = value * 1e-3  # mm -> m

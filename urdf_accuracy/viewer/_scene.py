@@ -32,8 +32,14 @@ SCREW_RGB = (0.88, 0.0, 0.88)  # magenta: the tool's error screw
 GHOST_RGB = (1.0, 0.50, 0.05)  # orange: the perturbed pose
 TOOL_ERROR_RGB = (0.95, 0.15, 0.10)
 UNIT_RGBS = (
-    (0.0, 0.62, 0.62), (0.95, 0.75, 0.0), (0.35, 0.70, 0.20), (0.20, 0.45, 0.95),
-    (0.55, 0.30, 0.85), (0.90, 0.45, 0.55), (0.45, 0.45, 0.45), (0.0, 0.40, 0.25),
+    (0.0, 0.62, 0.62),
+    (0.95, 0.75, 0.0),
+    (0.35, 0.70, 0.20),
+    (0.20, 0.45, 0.95),
+    (0.55, 0.30, 0.85),
+    (0.90, 0.45, 0.55),
+    (0.45, 0.45, 0.45),
+    (0.0, 0.40, 0.25),
 )
 #: The displacement the default scale aims at, as a fraction of the machine's size.
 VISIBLE_FRACTION = 0.04
@@ -79,8 +85,10 @@ def _corners(visuals: list[LinkVisual], placements: dict[str, np.ndarray]) -> np
 def default_scale(
     machine: Machine, visuals: list[LinkVisual], errors: np.ndarray, q: np.ndarray
 ) -> float:
-    """A round factor that makes the largest displacement of the machine's visuals (at the
-    pose, exact) about 4 % of the machine's size; 1 when there is no error.
+    """The default exaggeration factor: a round one (1, 2 or 5 times a power of ten).
+
+    It makes the largest displacement of the machine's visuals at the pose (exact) about
+    4 % of the machine's size; 1 when there is no error.
     """
     if not np.any(errors):
         return 1.0
@@ -175,20 +183,28 @@ def draw_scene(
         }
         # Links the errors do not move (the bed) get no ghost: it would hide the part.
         moved_links = {
-            link for link, T in ghost.items()
+            link
+            for link, T in ghost.items()
             if not np.allclose(T, nominal[link], rtol=0.0, atol=1e-12 * max(size, 1.0))
         }
         _draw_visuals(
-            root["ghost"], [v for v in visuals if v.link in moved_links],
-            {k: v for k, v in ghost.items() if k in moved_links}, ghost=True,
+            root["ghost"],
+            [v for v in visuals if v.link in moved_links],
+            {k: v for k, v in ghost.items() if k in moved_links},
+            ghost=True,
         )
         key.append((GHOST_RGB, f"ghost: the perturbed pose, errors × {scale:g}"))
         ghost_oMt = pin.SE3(ghost_data.oMf[machine.tool_frame_id])
         triad(root["frames"]["tool_ghost"], ghost_oMt.homogeneous, triad_length, opacity=0.45)
         displacement = ghost_oMt.translation - oMt.translation
         if np.linalg.norm(displacement) > 1e-4 * size:
-            arrow(root["tool_error"], oMt.translation, displacement, size / 600,
-                  material(TOOL_ERROR_RGB))
+            arrow(
+                root["tool_error"],
+                oMt.translation,
+                displacement,
+                size / 600,
+                material(TOOL_ERROR_RGB),
+            )
             key.append((TOOL_ERROR_RGB, f"tool point displacement × {scale:g}"))
         screw = analysis.screw
         thickness = size / 450
@@ -201,19 +217,40 @@ def draw_scene(
             right = np.cross(-framing["camera"], [0.0, 0.0, 1.0])
             towards = float(np.sign(np.dot(screw_direction, right)) or 1.0)
             common = dict(
-                scale=scale, centre=centre, anchor=oMt.translation, length=1.4 * size,
-                helix_at=0.32 * 1.4 * size * towards,
-                radius=0.08 * size, thickness=thickness,
+                scale=scale,
+                centre=centre,
+                anchor=oMt.translation,
+                length=1.4 * size,
+                helix_at=0.24 * 1.4 * size * towards,
+                radius=0.08 * size,
+                thickness=thickness,
             )
-            drawn = draw_screw(root["error_screw"], screw, screw_point, screw_direction,
-                               mat=material(SCREW_RGB), **common)
+            drawn = draw_screw(
+                root["error_screw"],
+                screw,
+                screw_point,
+                screw_direction,
+                mat=material(SCREW_RGB),
+                **common,
+            )
             # The same, faint and drawn over everything: the parts hidden inside the machine.
-            draw_screw(root["error_screw_xray"], screw, screw_point, screw_direction,
-                       mat=material(SCREW_RGB, 0.35, depth_test=False), **common)
-            key.append((SCREW_RGB, "error screw of the tool: axis; helix of its pitch for "
-                        "the rotation; arrow for the translation along it (× scale)"
-                        if drawn["kind"] == "rotation" else
-                        f"error screw: pure translation, arrow × {scale:g}"))
+            draw_screw(
+                root["error_screw_xray"],
+                screw,
+                screw_point,
+                screw_direction,
+                mat=material(SCREW_RGB, 0.35, depth_test=False),
+                **common,
+            )
+            key.append(
+                (
+                    SCREW_RGB,
+                    "error screw of the tool: axis; helix of its pitch for "
+                    "the rotation; arrow for the translation along it (× scale)"
+                    if drawn["kind"] == "rotation"
+                    else f"error screw: pure translation, arrow × {scale:g}",
+                )
+            )
         if unit_screws:
             for i, unit in enumerate(machine.units):
                 own = analysis.unit_screws[i]
@@ -223,14 +260,29 @@ def draw_scene(
                 oMj = placements[unit.link]
                 point = oMj.act(own.point) if own.point is not None else None
                 draw_screw(
-                    root["unit_screws"][unit.name], own, point, oMj.rotation @ own.direction,
-                    scale=scale, centre=centre, anchor=oMj.translation, length=1.2 * size,
-                    radius=0.035 * size, thickness=thickness * 0.55, mat=material(rgb, 0.85),
+                    root["unit_screws"][unit.name],
+                    own,
+                    point,
+                    oMj.rotation @ own.direction,
+                    scale=scale,
+                    centre=centre,
+                    anchor=oMj.translation,
+                    length=1.2 * size,
+                    radius=0.035 * size,
+                    thickness=thickness * 0.55,
+                    mat=material(rgb, 0.85),
                 )
                 key.append((rgb, f"unit {unit.name} own screw: {unit_figures(own)}"))
     legend = build_legend(machine, analysis, scale, key, framing["grid_cell"], positions)
     return SceneInfo(
-        analysis=analysis, scale=scale, centre=centre, radius=radius,
-        camera=framing["camera"], screw_point=screw_point, screw_direction=screw_direction,
-        legend=legend, link_placements=nominal, ghost_placements=ghost,
+        analysis=analysis,
+        scale=scale,
+        centre=centre,
+        radius=radius,
+        camera=framing["camera"],
+        screw_point=screw_point,
+        screw_direction=screw_direction,
+        legend=legend,
+        link_placements=nominal,
+        ghost_placements=ghost,
     )

@@ -38,7 +38,11 @@ def axis_segment(
 
 
 def helix_points(
-    centre: np.ndarray, direction: np.ndarray, radius: float, sweep: float, pitch: float,
+    centre: np.ndarray,
+    direction: np.ndarray,
+    radius: float,
+    sweep: float,
+    pitch: float,
     n: int = 48,
 ) -> np.ndarray:
     """Points (shape (n, 3)) of a right-handed helix about ``direction`` through ``centre``.
@@ -98,8 +102,12 @@ def draw_screw(
     if screw.is_translation:
         vector = scale * screw.magnitude * direction
         arrow(vis["translation"], anchor, vector, thickness * 1.5, mat)
-        return {"kind": "translation", "axis": None, "sweep": 0.0,
-                "translation": scale * screw.magnitude}
+        return {
+            "kind": "translation",
+            "axis": None,
+            "sweep": 0.0,
+            "translation": scale * screw.magnitude,
+        }
     start, end = axis_segment(point, direction, centre, length)
     rod(vis["axis"], start, end, thickness, mat)
     import meshcat.geometry as g
@@ -116,8 +124,13 @@ def draw_screw(
     points = helix_points(foot, direction, radius, sweep, screw.pitch)
     tube(vis["rotation"]["arc"], points, thickness, mat)
     tangent = points[-1] - points[-2]
-    arrow(vis["rotation"]["sense"], points[-1], 12 * thickness * tangent / np.linalg.norm(tangent),
-          thickness, mat)
+    arrow(
+        vis["rotation"]["sense"],
+        points[-1],
+        12 * thickness * tangent / np.linalg.norm(tangent),
+        thickness,
+        mat,
+    )
     along = scale * screw.axial_translation
     if abs(along) > 1e-12:
         arrow(vis["translation"], foot, along * direction, thickness * 1.3, mat)

@@ -46,8 +46,9 @@ class ViewServer:
         return page(self.title, self.legend_html(), None, "/viewer/main.min.js", websocket=True)
 
     def start(self, port: int | None = None) -> str:
-        """Bind to 127.0.0.1 (the given port, or the first free one from 7000; 0: any) and
-        serve in a background thread.
+        """Bind to 127.0.0.1 and serve in a background thread.
+
+        The port is the given one (0: any free one), or the first free one from 7000.
 
         Returns:
             The URL.
@@ -58,7 +59,10 @@ class ViewServer:
         import tornado.httpserver
         import tornado.netutil
 
-        candidates = [port] if port is not None else range(DEFAULT_PORT, DEFAULT_PORT + PORT_ATTEMPTS)
+        if port is not None:
+            candidates: list[int] | range = [port]
+        else:
+            candidates = range(DEFAULT_PORT, DEFAULT_PORT + PORT_ATTEMPTS)
         sockets = None
         last = ""
         for candidate in candidates:
@@ -149,8 +153,10 @@ class ViewServer:
             def on_close(self) -> None:
                 server._sockets.discard(self)
 
-        return tornado.web.Application([
-            (r"/", PageHandler),
-            (r"/viewer/main.min.js", ScriptHandler),
-            (r"/ws", SceneSocket),
-        ])
+        return tornado.web.Application(
+            [
+                (r"/", PageHandler),
+                (r"/viewer/main.min.js", ScriptHandler),
+                (r"/ws", SceneSocket),
+            ]
+        )

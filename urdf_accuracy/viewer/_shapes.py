@@ -12,7 +12,7 @@ import numpy as np
 
 def colour_int(rgb: tuple[float, float, float]) -> int:
     """``0xRRGGBB`` of an RGB triple in 0..1."""
-    r, g, b = (int(round(255 * min(max(c, 0.0), 1.0))) for c in rgb[:3])
+    r, g, b = (round(255 * min(max(c, 0.0), 1.0)) for c in rgb[:3])
     return (r << 16) | (g << 8) | b
 
 
@@ -29,11 +29,14 @@ def frame_along(start: np.ndarray, direction: np.ndarray) -> np.ndarray:
 
 
 def material(
-    rgb: tuple[float, float, float], opacity: float = 1.0, lit: bool = False,
+    rgb: tuple[float, float, float],
+    opacity: float = 1.0,
+    lit: bool = False,
     depth_test: bool = True,
 ):
-    """An unlit (exact colour on screen) or lit material; without depth test it is drawn
-    over everything (x-ray).
+    """An unlit (exact colour on screen) or lit material.
+
+    Without depth test it is drawn over everything (x-ray).
     """
     import meshcat.geometry as g
 

@@ -26,8 +26,7 @@ def _meshcat():
         import meshcat.geometry
     except ImportError as exc:  # pragma: no cover - meshcat is a dependency
         raise ImportError(
-            "the viewer needs meshcat (>= 0.3.2): pip install meshcat "
-            f"(import failed: {exc})"
+            f"the viewer needs meshcat (>= 0.3.2): pip install meshcat (import failed: {exc})"
         ) from exc
     return meshcat
 
@@ -57,8 +56,10 @@ class View:
     def html(self) -> str:
         """The self-contained static page (viewer script and scene inlined; opens offline)."""
         if self.window is None:
-            raise ValueError("the view was drawn into a Visualizer given by the caller; its "
-                             "commands were not recorded")
+            raise ValueError(
+                "the view was drawn into a Visualizer given by the caller; its "
+                "commands were not recorded"
+            )
         return page(self.title, self.info.legend.html(), self.window.snapshot())
 
     def save_html(self, path: str | os.PathLike) -> Path:
@@ -71,8 +72,9 @@ class View:
         path = Path(path)
         if path.exists() and not is_generated(path):
             raise ViewOutputError(
-                str(path), "exists and is not a page written by urdf-accuracy view; "
-                "not replacing it: choose another file name"
+                str(path),
+                "exists and is not a page written by urdf-accuracy view; "
+                "not replacing it: choose another file name",
             )
         if not path.parent.is_dir():
             raise ViewOutputError(str(path), f"folder {path.parent} does not exist")
@@ -168,8 +170,9 @@ def show(
         window = RecordingWindow()
         vis = meshcat.Visualizer(window=window)
     visuals = link_visuals(machine)
-    info = draw_scene(vis, machine, visuals, analysis, scale, unit_screws,
-                      positions=machine.positions(q))
+    info = draw_scene(
+        vis, machine, visuals, analysis, scale, unit_screws, positions=machine.positions(q)
+    )
     view = View(info, window, f"{machine.name} — urdf_accuracy view")
     if html is not None:
         view.save_html(html)
