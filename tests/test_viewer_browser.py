@@ -31,18 +31,20 @@ def screenshot(page, out, tmp_path):
         "--no-first-run",
         "--disable-component-update",
         "--disable-sync",
-        f"--user-data-dir={tmp_path / 'profile'}",
+        f"--user-data-dir={tmp_path / ('profile-' + out.stem)}",
         # WebGL without a GPU: SwiftShader through ANGLE.
         "--use-angle=swiftshader",
         "--enable-unsafe-swiftshader",
         # Offline: every host name fails to resolve.
         "--host-resolver-rules=MAP * ~NOTFOUND",
-        "--window-size=1280,800",
+        "--window-size=960,600",
         "--virtual-time-budget=1000",
         f"--screenshot={out}",
         page.as_uri(),
     ]
-    subprocess.run(command, capture_output=True, timeout=120, check=False)
+    subprocess.run(
+        command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=120, check=False
+    )
     from PIL import Image
 
     assert out.is_file(), "chromium wrote no screenshot"
