@@ -153,10 +153,16 @@ class ViewServer:
             def on_close(self) -> None:
                 server._sockets.discard(self)
 
+        class NoIcon(tornado.web.RequestHandler):
+            def get(self) -> None:
+                self.set_status(204)
+
         return tornado.web.Application(
             [
                 (r"/", PageHandler),
                 (r"/viewer/main.min.js", ScriptHandler),
                 (r"/ws", SceneSocket),
-            ]
+                (r"/favicon.ico", NoIcon),
+            ],
+            log_function=lambda handler: None,  # no access log on the terminal
         )
