@@ -282,3 +282,49 @@ def test_cli_serves_until_ctrl_c():
             process.kill()
     assert process.returncode == 0
     assert "stopped" in err and "Traceback" not in err
+
+
+def test_update_redraws_and_reaches_a_connected_browser(vmc):
+    view = ua.show(vmc, {"X.dx": "4um", "Y.dy": "-3um"}, port=0)
+    try:
+        assert view.info.analysis.screw.is_translation
+
+        async def run() -> list[dict]:
+            import tornado.websocket
+
+            ws = await tornado.websocket.websocket_connect(view.url.replace("http", "ws") + "ws")
+            for _ in view.window.snapshot():  # the first scene
+                await asyncio.wait_for(ws.read_message(), 10)
+            info = await asyncio.get_running_loop().run_in_executor(
+                None, lambda: view.update(errors={"Z.da": "5arcsec"}, scale=1000)
+            )
+            assert info.scale == 1000 and not info.analysis.screw.is_translation
+            received = []
+            for _ in view.window.snapshot():
+                received.append(umsgpack.unpackb(await asyncio.wait_for(ws.read_message(), 10)))
+            ws.close()
+            return received
+
+        received = asyncio.run(run())
+        paths = {c["path"] for c in received}
+        assert "/meshcat/urdf_accuracy/error_screw/axis" in paths
+        assert [umsgpack.packb(c) for c in received] == view.window.snapshot()
+        assert "errors × 1000" in view.html()
+    finally:
+        view.close()
+
+
+def test_meshcat_is_imported_only_to_draw(monkeypatch, vmc):
+    code = "import sys, urdf_accuracy; print('meshcat' in sys.modules, 'tornado' in sys.modules)"
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        capture_output=True,
+        text=True,
+        cwd=REPO,
+        env=dict(os.environ, PYTHONPATH=str(REPO)),
+        check=True,
+    ).stdout
+    assert out.split() == ["False", "False"]
+    monkeypatch.setitem(sys.modules, "meshcat", None)  # as if it were not installed
+    with pytest.raises(ImportError, match="pip install meshcat"):
+        ua.show(vmc, serve=False)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from dataclasses import dataclass
 import time
 import webbrowser
 from collections.abc import Mapping
@@ -31,6 +32,17 @@ def _meshcat():
     return meshcat
 
 
+@dataclass
+class _State:
+    machine: Machine
+    vis: object
+    visuals: list
+    errors: np.ndarray
+    q: Mapping[str, object] | None
+    scale: float | None
+    unit_screws: bool
+
+
 class View:
     """A drawn view: its scene, its page, and the live server if one was started.
 
@@ -49,9 +61,48 @@ class View:
         self.url: str | None = None
         self.html_path: Path | None = None
         self._server = None
+        self._state: _State
 
     def __repr__(self) -> str:
         return f"View({self.title!r}, scale={self.info.scale:g}, url={self.url!r})"
+
+    def update(
+        self,
+        errors: Mapping[str, object] | np.ndarray | None = None,
+        q: Mapping[str, object] | None = None,
+        scale: float | None = None,
+    ) -> SceneInfo:
+        """Redraw with other errors, pose or scale (each kept as it was when not given).
+
+        A browser showing the live view receives the new scene at once.
+
+        Returns:
+            The new scene's figures (also ``view.info``).
+        """
+        state = self._state
+        if scale is not None:
+            _check_scale(scale)
+            state.scale = scale
+        if errors is not None:
+            state.errors = error_vector(state.machine, errors)
+        if q is not None:
+            state.q = q
+        analysis = (
+            analyze_errors(state.machine, state.errors, state.q) if np.any(state.errors) else None
+        )
+        positions = state.machine.positions(state.q)
+        if self.window is not None:
+            self.window.clear()
+        self.info = draw_scene(
+            state.vis,
+            state.machine,
+            state.visuals,
+            analysis,
+            state.scale,
+            state.unit_screws,
+            positions=positions,
+        )
+        return self.info
 
     def html(self) -> str:
         """The self-contained static page (viewer script and scene inlined; opens offline)."""
@@ -113,6 +164,16 @@ class View:
             self.url = None
 
 
+def _check_scale(scale: float) -> None:
+    if (
+        isinstance(scale, bool)
+        or not isinstance(scale, (int, float))
+        or not scale > 0
+        or not (np.isfinite(scale))
+    ):
+        raise QuantityError(scale, f"the scale must be a positive number, got {scale!r}", "scale")
+
+
 def show(
     machine: Machine,
     errors: Mapping[str, object] | np.ndarray | None = None,
@@ -161,8 +222,8 @@ def show(
         ImportError: meshcat is not installed.
     """
     meshcat = _meshcat()
-    if scale is not None and (not np.isfinite(scale) or scale <= 0):
-        raise QuantityError(scale, f"the scale must be a positive number, got {scale!r}", "scale")
+    if scale is not None:
+        _check_scale(scale)
     eps = error_vector(machine, errors)
     analysis = analyze_errors(machine, eps, q) if np.any(eps) else None
     window = None
@@ -174,6 +235,7 @@ def show(
         vis, machine, visuals, analysis, scale, unit_screws, positions=machine.positions(q)
     )
     view = View(info, window, f"{machine.name} — urdf_accuracy view")
+    view._state = _State(machine, vis, visuals, eps, q, scale, unit_screws)
     if html is not None:
         view.save_html(html)
     if serve is None:
