@@ -25,7 +25,7 @@ body { margin: 0; background: linear-gradient(#f7f8fb, #c9ced8);
   overflow: auto; background: rgba(255, 255, 255, 0.92); border-radius: 8px;
   box-shadow: 0 2px 10px rgba(0, 0, 0, 0.18); padding: 10px 14px; font-size: 12px;
   color: #222; box-sizing: border-box; }
-#legend h1 { font-size: 14px; margin: 0 0 6px 0; }
+#legend summary { font-size: 14px; font-weight: 700; margin: 0 0 6px 0; cursor: pointer; }
 #legend table { border-collapse: collapse; width: 100%; }
 #legend th { text-align: left; font-weight: 600; padding: 2px 8px 2px 0; vertical-align: top;
   white-space: nowrap; }

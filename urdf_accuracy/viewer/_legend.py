@@ -51,10 +51,11 @@ class Legend:
             for rgb, text in self.key
         )
         return (
-            f'<div id="legend"><h1>{html.escape(self.title)}</h1><table>{rows}</table>'
-            f'<ul class="key">{key}</ul><p class="help">Drag to orbit, scroll to zoom, '
-            "right-drag to pan. Open Controls &rsaquo; Scene &rsaquo; meshcat &rsaquo; "
-            "urdf_accuracy to show or hide each group.</p></div>"
+            f'<div id="legend"><details open><summary>{html.escape(self.title)}</summary>'
+            f'<table>{rows}</table><ul class="key">{key}</ul><p class="help">Drag to orbit, '
+            "scroll to zoom, right-drag to pan; click the title to fold this panel. Open "
+            "Controls &rsaquo; Scene &rsaquo; meshcat &rsaquo; urdf_accuracy to show or hide "
+            "each group.</p></details></div>"
         )
 
 
