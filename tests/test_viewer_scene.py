@@ -315,3 +315,28 @@ def test_commands_are_valid_msgpack(vmc):
     assert len(packed) > 50
     decoded = [umsgpack.unpackb(p) for p in packed]
     assert {d["type"] for d in decoded} <= {"set_object", "set_transform", "set_property", "delete"}
+
+
+def test_screw_figures_are_also_a_texture_in_the_scene(pallet):
+    import base64
+    import io
+
+    from PIL import Image
+
+    plain, _ = draw(pallet)
+    assert not any("/labels/" in p for p in objects(plain))  # no errors, no label
+    window, view = draw(pallet, ua.load_errors(pallet, PALLET_ERRORS))
+    path = f"{ROOT}/labels/error_screw"
+    label = objects(window)[path]
+    url = label["images"][0]["url"]
+    assert url.startswith("data:image/png;base64,")
+    image = Image.open(io.BytesIO(base64.b64decode(url.split(",", 1)[1])))
+    box = label["geometries"][0]
+    assert box["width"] / box["height"] == pytest.approx(image.width / image.height)
+    assert label["materials"][0]["map"] == label["textures"][0]["uuid"]
+    # The plate faces the camera (the eye, in machine coordinates, is centre + camera).
+    plate = placement(window, path)
+    eye = view.info.centre + view.info.camera
+    to_eye = (eye - plate[:3, 3]) / np.linalg.norm(eye - plate[:3, 3])
+    assert np.dot(plate[:3, 2], to_eye) == pytest.approx(1.0, abs=1e-12)
+    assert plate[2, 1] > 0  # text upright

@@ -23,7 +23,8 @@ from .._machine import Machine
 from ._camera import bounds, frame_scene, nice, size_of
 from ._geometry import LinkVisual, meshcat_geometry
 from ._ghost import nominal_link_placements, perturbed_kinematics, perturbed_link_placements
-from ._legend import Legend, build_legend, unit_figures
+from ._label import draw_label
+from ._legend import Legend, _angle, _um, build_legend, unit_figures
 from ._screw_drawing import draw_screw
 from ._shapes import arrow, material, triad
 
@@ -251,6 +252,17 @@ def draw_scene(
                     else f"error screw: pure translation, arrow × {scale:g}",
                 )
             )
+            _screw_label(
+                root["labels"]["error_screw"],
+                analysis,
+                drawn,
+                screw_direction,
+                oMt.translation,
+                centre,
+                framing["camera"],
+                size,
+                towards,
+            )
         if unit_screws:
             for i, unit in enumerate(machine.units):
                 own = analysis.unit_screws[i]
@@ -286,3 +298,27 @@ def draw_scene(
         link_placements=nominal,
         ghost_placements=ghost,
     )
+
+
+def _screw_label(vis, analysis, drawn, direction, tool, centre, camera, size, towards) -> None:
+    """The screw's figures on a plate beside the end of its axis (or its arrow)."""
+    s = analysis.screw
+    dp = float(np.linalg.norm(analysis.tool_position_error))
+    right = np.cross(-camera, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    if drawn["kind"] == "rotation":
+        start, end = drawn["axis"]
+        # Beside the helix (0.24 of the rod's length from its middle), to the screen's right.
+        anchor = (start + end) / 2 + towards * 0.24 * np.linalg.norm(end - start) * direction
+        anchor = anchor + 0.2 * size * right
+        lines = [
+            "error screw",
+            f"|w| = {_angle(s.magnitude)}",
+            f"h = {s.pitch * 1e3:.4g} mm/rad, d = {_um(s.axial_translation)}",
+            f"tool |dp| = {_um(dp)}",
+        ]
+    else:
+        anchor = tool + drawn["translation"] * direction
+        lines = ["error: pure translation", f"|v| = {_um(s.magnitude)}", f"tool |dp| = {_um(dp)}"]
+    position = anchor + np.array([0.0, 0.0, 0.09 * size])
+    draw_label(vis, lines, position, centre + camera - position, 0.09 * size, SCREW_RGB)
