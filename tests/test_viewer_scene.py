@@ -340,3 +340,20 @@ def test_screw_figures_are_also_a_texture_in_the_scene(pallet):
     to_eye = (eye - plate[:3, 3]) / np.linalg.norm(eye - plate[:3, 3])
     assert np.dot(plate[:3, 2], to_eye) == pytest.approx(1.0, abs=1e-12)
     assert plate[2, 1] > 0  # text upright
+
+
+def test_tool_error_arrow_is_the_relative_error_times_scale(vmc):
+    errors = ua.load_errors(vmc, VMC_ERRORS)  # X errors move the workpiece, Y and Z the tool
+    scale = 1000.0
+    window, _ = draw(vmc, errors, VMC_POSE, scale)
+    q = vmc.configuration(VMC_POSE)
+    moved = ua.perturbed_tool_placement(vmc, scale * errors, q).translation
+    relative = moved - ua.tool_placement(vmc, q).translation
+    expected = frame_placement(vmc, "workpiece", VMC_POSE).rotation @ relative
+    arrow = placement(window, f"{ROOT}/tool_error")
+    drawn = objects(window)
+    length = sum(
+        drawn[f"{ROOT}/tool_error/{p}"]["geometries"][0]["height"] for p in ("shaft", "head")
+    )
+    np.testing.assert_allclose(length * arrow[:3, 1], expected, rtol=1e-9, atol=1e-15)
+    np.testing.assert_allclose(arrow[:3, 3], frame_placement(vmc, "tool", VMC_POSE).translation)

@@ -6,7 +6,7 @@ everything is in machine coordinates, the root link's frame, m):
 * ``machine/<link>/<i>``: the link visuals at the nominal pose;
 * ``ghost/<link>/<i>``: the same, translucent, at the perturbed pose with errors × scale;
 * ``frames/tool``, ``frames/workpiece``, ``frames/tool_ghost``: triads;
-* ``tool_error``: an arrow from the nominal to the ghost's tool point;
+* ``tool_error``: an arrow at the tool point: its error relative to the workpiece × scale;
 * ``error_screw/{axis,point,rotation,translation}``: the tool's error screw;
 * ``unit_screws/<unit>/...``: each unit's own error screw (toggle the group).
 """
@@ -197,7 +197,11 @@ def draw_scene(
         key.append((GHOST_RGB, f"ghost: the perturbed pose, errors × {scale:g}"))
         ghost_oMt = pin.SE3(ghost_data.oMf[machine.tool_frame_id])
         triad(root["frames"]["tool_ghost"], ghost_oMt.homogeneous, triad_length, opacity=0.45)
-        displacement = ghost_oMt.translation - oMt.translation
+        # The tool point's error relative to the workpiece (what the part sees), exact at the
+        # exaggerated errors, drawn in machine axes at the nominal tool point.
+        ghost_oMw = pin.SE3(ghost_data.oMf[machine.workpiece_frame_id])
+        relative = ghost_oMw.actInv(ghost_oMt).translation - oMw.actInv(oMt).translation
+        displacement = oMw.rotation @ relative
         if np.linalg.norm(displacement) > 1e-4 * size:
             arrow(
                 root["tool_error"],
@@ -206,7 +210,7 @@ def draw_scene(
                 size / 600,
                 material(TOOL_ERROR_RGB),
             )
-            key.append((TOOL_ERROR_RGB, f"tool point displacement × {scale:g}"))
+            key.append((TOOL_ERROR_RGB, f"tool point error relative to the workpiece × {scale:g}"))
         screw = analysis.screw
         thickness = size / 450
         if not screw.is_zero:
