@@ -20,7 +20,7 @@ def test_info_json(capsys):
     assert set(out["units"][0]) >= {"name", "kind", "axis", "parent", "chain"}
     assert out["units"][2]["parent"] == "Y"
     assert out["units"][0]["chain"] == "workpiece"
-    assert out["parameters"][0] == {"name": "X.dx", "iso_name": "EXX", "unit": "m"}
+    assert out["parameters"][0].items() >= {"name": "X.dx", "iso_name": "EXX", "unit": "m"}.items()
 
 
 def test_info_text(capsys):

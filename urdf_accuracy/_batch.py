@@ -10,6 +10,11 @@ Inserting ``exp6(delta)`` at a frame P of a chain equals left-multiplying its do
 and ``T_wt_actual = D T_wt``. Units common to both chains cancel exactly. This is the same
 displacement that :func:`urdf_accuracy.perturbed_tool_placement` computes with Pinocchio, for
 a whole batch of error vectors in a few array operations.
+
+Every parameter group has its site: a unit's location errors act at its frame before the
+motion, its error motions (constant and polynomial terms, and its measured table, a known
+twist) at its frame after the motion, an assembly joint's errors at the fixed joint's frame.
+Along a chain the sites are ordered by their depth in the URDF tree.
 """
 
 from __future__ import annotations
@@ -19,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._kinematics import _q, error_jacobian, tool_placement
+from ._kinematics import _q, error_jacobian, measured_error_motions, tool_placement
 from ._machine import Machine
 
 
@@ -30,20 +35,42 @@ class Site:
     Attributes:
         chain: ``"tool"`` or ``"workpiece"``.
         columns: Indices of the error parameters acting there (into the error vector).
+        depth: Position along the chain (URDF tree depth; a unit's location site comes just
+            before its motion site).
+        unit: The unit whose error motion (and measured table) acts there, or None.
     """
 
     chain: str
     columns: np.ndarray
+    depth: float = 0.0
+    unit: str | None = None
 
 
 def perturbation_sites(machine: Machine) -> tuple[Site, ...]:
     """The sites of the machine's errors, ordered from the root outwards along each chain."""
+    parent_of = {child: parent for _, parent, child in machine._tree.joints.values()}
+
+    def depth(link: str) -> int:
+        count = 0
+        while link in parent_of:
+            link, count = parent_of[link], count + 1
+        return count
+
     sites = []
     for unit in machine.units:
-        if unit.chain in ("tool", "workpiece"):
-            columns = np.array([p.index for p in machine.parameters if p.unit == unit.name])
-            sites.append(Site(unit.chain, columns))
-    return tuple(sites)
+        if unit.chain not in ("tool", "workpiece"):
+            continue
+        own = [p for p in machine.parameters if p.unit == unit.name]
+        before = np.array([p.index for p in own if p.group == "location"], dtype=int)
+        after = np.array([p.index for p in own if p.group != "location"], dtype=int)
+        if before.size:
+            sites.append(Site(unit.chain, before, depth(unit.link) - 0.5))
+        sites.append(Site(unit.chain, after, float(depth(unit.link)), unit.name))
+    for joint in machine.assembly_joints:
+        if joint.chain in ("tool", "workpiece"):
+            columns = np.array([p.index for p in machine.parameters if p.unit == joint.name])
+            sites.append(Site(joint.chain, columns, float(joint.depth)))
+    return tuple(sorted(sites, key=lambda s: s.depth))
 
 
 def exp6_batch(twists: np.ndarray) -> np.ndarray:
@@ -112,19 +139,29 @@ class ToolErrors:
         return np.linalg.norm(self.position, axis=-1)
 
 
-def displacements(machine: Machine, errors: np.ndarray, jacobian: np.ndarray) -> np.ndarray:
+def displacements(
+    machine: Machine,
+    errors: np.ndarray,
+    jacobian: np.ndarray,
+    known: Mapping[str, np.ndarray] | None = None,
+) -> np.ndarray:
     """The displacements D (shape (S, 4, 4)) of S error vectors (shape (S, n)) at one pose.
 
     Args:
         machine: The machine.
         errors: Error vectors, SI, shape (S, n).
         jacobian: The error Jacobian at the pose, shape (6, n).
+        known: ``{unit: error motion (6,)}`` known at the pose (the measured tables, see
+            :func:`measured_error_motions`), added to the units' error motions; None: none.
     """
     errors = np.atleast_2d(errors)
     H = {"tool": None, "workpiece": None}
     sign = {"tool": 1.0, "workpiece": -1.0}
     for site in perturbation_sites(machine):
         xi = sign[site.chain] * errors[:, site.columns] @ jacobian[:, site.columns].T
+        if known and site.unit in known:
+            block = 6 * machine.unit(site.unit).index
+            xi = xi + sign[site.chain] * jacobian[:, block : block + 6] @ known[site.unit]
         E = exp6_batch(xi)
         H[site.chain] = E if H[site.chain] is None else H[site.chain] @ E
     eye = np.broadcast_to(np.eye(4), (errors.shape[0], 4, 4))
@@ -158,7 +195,8 @@ def tool_errors_exact(
         q = _q(machine, pose)
         J = error_jacobian(machine, q)
         p = tool_placement(machine, q).translation
-        D = displacements(machine, errors[index] if per_pose else errors, J)
+        known = measured_error_motions(machine, q)
+        D = displacements(machine, errors[index] if per_pose else errors, J, known)
         positions.append(np.einsum("sij,j->si", D[:, :3, :3], p) + D[:, :3, 3] - p)
         trace = np.trace(D[:, :3, :3], axis1=1, axis2=2)
         # the angle from the skew part is accurate for small rotations

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._batch import displacements
-from .._kinematics import error_jacobian, tool_placement
+from .._kinematics import error_jacobian, measured_error_motions, tool_placement
 from .._machine import Machine
 from ..exceptions import UrdfAccuracyError
 from ._tolerances import point_jacobians
@@ -161,7 +161,7 @@ def monte_carlo_check(
         q = machine.configuration(pose)
         J = error_jacobian(machine, q)
         p = tool_placement(machine, q).translation
-        D = displacements(machine, draws, J)
+        D = displacements(machine, draws, J, measured_error_motions(machine, q))
         dp = np.einsum("sij,j->si", D[:, :3, :3], p) + D[:, :3, 3] - p
         errors[index] = np.abs(dp).max(axis=1)
         skew = 0.5 * np.stack(

@@ -97,17 +97,17 @@ def _front_png(result: Mapping[str, object]) -> str | None:
 
 def _fma_tree(machine: Machine) -> str:
     fma = getattr(machine, "fma", None)
-    if fma:  # {function: {motion: [units]}}
+    if fma:  # (Function(name, motions=(Motion(name, units), ...)), ...) from the sidecar
         items = "".join(
-            f"<li>function <b>{html.escape(f)}</b><ul class=tree>"
+            f"<li>function <b>{html.escape(f.name)}</b><ul class=tree>"
             + "".join(
-                f"<li>motion <b>{html.escape(m)}</b><ul class=tree>"
-                + "".join(f"<li>meta-action unit {html.escape(u)}</li>" for u in units)
+                f"<li>motion <b>{html.escape(m.name)}</b><ul class=tree>"
+                + "".join(f"<li>meta-action unit {html.escape(u)}</li>" for u in m.units)
                 + "</ul></li>"
-                for m, units in motions.items()
+                for m in f.motions
             )
             + "</ul></li>"
-            for f, motions in fma.items()
+            for f in fma
         )
         return f"<ul class=tree>{items}</ul>"
     chains = {"tool": [], "workpiece": []}
@@ -208,7 +208,11 @@ def write_report(
 
     rows = []
     for unit in machine.units:
-        values = {p.component: t[p.index] for p in machine.parameters if p.unit == unit.name}
+        values = {
+            p.component: t[p.index]
+            for p in machine.parameters
+            if p.unit == unit.name and p.group == "motion"
+        }
         own = np.array([values.get(c, 0.0) for c in COMPONENTS])
         e = screw_from_twist(own).axial_translation
         rows.append(
