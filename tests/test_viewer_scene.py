@@ -66,7 +66,7 @@ def test_screw_axis_passes_through_the_computed_point_along_the_computed_directi
 
 def test_ghost_is_displaced_by_scale_times_the_error(vmc):
     eps_y = np.array([5e-6, -3e-6, 2e-6, 4e-5, -2e-5, 3e-5])  # unit Y only
-    errors = np.zeros(6 * vmc.n_units)
+    errors = np.zeros(len(vmc.parameters))
     errors[6 * vmc.unit("Y").index : 6 * vmc.unit("Y").index + 6] = eps_y
     scale = 1500.0
     window, _ = draw(vmc, errors, VMC_POSE, scale)
@@ -290,7 +290,7 @@ def test_real_urdf_without_its_meshes_draws_stand_ins():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", ua.MeshNotFoundWarning)
         machine = ua.load_machine(SHARED_URDF / "pbi_gantry_2axis.urdf")
-    errors = np.full(6 * machine.n_units, 1e-6)
+    errors = np.full(len(machine.parameters), 1e-6)
     with pytest.warns(ua.MeshNotFoundWarning, match="stand-in"):
         window, view = draw(machine, errors)
     assert view.info.screw_direction is not None

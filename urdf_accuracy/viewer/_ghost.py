@@ -12,6 +12,7 @@ from collections.abc import Mapping
 import numpy as np
 import pinocchio as pin
 
+from .._kinematics import perturbed_model
 from .._machine import Machine
 
 
@@ -67,7 +68,7 @@ def perturbed_link_placements(
 
     Args:
         machine: The machine.
-        errors: Error vector, shape (6n,), SI (see :func:`error_vector`).
+        errors: Error vector, shape (len(machine.parameters),), SI (see :func:`error_vector`).
         q: A configuration vector (shape (nq,)), ``{joint: position}`` or None for home.
         scale: Factor the errors are multiplied by first (to exaggerate them for a view).
 
@@ -87,19 +88,13 @@ def perturbed_kinematics(
     """A perturbed copy of the machine's model and its data after forward kinematics.
 
     ``data.oMf[frame_id]`` is then the exact placement of any frame (e.g. the tool's) in the
-    root frame with the errors × scale applied; see :func:`perturbed_link_placements`.
+    root frame with the errors × scale applied (:func:`perturbed_model`, the model of
+    :func:`perturbed_tool_placement`); see :func:`perturbed_link_placements`.
+
+    Args:
+        machine: The machine.
+        errors: Error vector, shape (len(machine.parameters),), SI.
+        q: A configuration vector (shape (nq,)), ``{joint: position}`` or None for home.
+        scale: Factor the error vector is multiplied by.
     """
-    q = _config(machine, q)
-    eps = scale * np.asarray(errors, dtype=float).reshape(machine.n_units, 6)
-    model = machine.model
-    nominal = model.createData()
-    pin.forwardKinematics(model, nominal, q)
-    perturbed = pin.Model(model)
-    for unit, e in zip(machine.units, eps, strict=True):
-        if not np.any(e):
-            continue
-        j = unit.joint_id
-        placement = model.jointPlacements[j]
-        motion = placement.actInv(nominal.liMi[j])  # X_j(q)
-        perturbed.jointPlacements[j] = placement * motion * pin.exp6(e) * motion.inverse()
-    return _kinematics(perturbed, q)
+    return perturbed_model(machine, scale * np.asarray(errors, dtype=float), _config(machine, q))

@@ -55,7 +55,7 @@ def errors_from_result(
     result: Mapping[str, object] | str | os.PathLike,
     q: Mapping[str, object] | None = None,
 ) -> np.ndarray:
-    """The error vector (shape (6n,), SI) of a mapping result's selected design.
+    """The error vector (shape (len(machine.parameters),), SI) of a mapping result's selected design.
 
     Args:
         machine: The machine the result was computed for.
@@ -86,7 +86,7 @@ def errors_from_result(
             source, "has no 'selected': {'variables': {parameter: value}} (the chosen design)"
         )
     by_name = {p.name: p for p in machine.parameters}
-    values = np.zeros(6 * machine.n_units)
+    values = np.zeros(len(machine.parameters))
     for name, value in variables.items():
         parameter = by_name.get(name)
         if parameter is None:

@@ -147,7 +147,7 @@ def draw_scene(
     elif positions is None:
         positions = machine.positions()
     q = machine.configuration(positions)
-    errors = analysis.errors if analysis is not None else np.zeros(6 * machine.n_units)
+    errors = analysis.errors if analysis is not None else np.zeros(len(machine.parameters))
     if scale is None:
         scale = default_scale(machine, visuals, errors, q)
     scale = float(scale)
