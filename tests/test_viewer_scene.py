@@ -357,3 +357,19 @@ def test_tool_error_arrow_is_the_relative_error_times_scale(vmc):
     )
     np.testing.assert_allclose(length * arrow[:3, 1], expected, rtol=1e-9, atol=1e-15)
     np.testing.assert_allclose(arrow[:3, 3], frame_placement(vmc, "tool", VMC_POSE).translation)
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "robots").glob("*.urdf")), ids=lambda p: p.stem)
+def test_every_bundled_machine_draws_its_screw_axis(path):
+    machine = ua.load_machine(path)
+    rng = np.random.default_rng(7)
+    lengths = np.array([p.kind == "length" for p in machine.parameters])
+    errors = np.where(lengths, 5e-6, 2e-5) * rng.normal(size=len(machine.parameters))
+    window, view = draw(machine, errors)
+    s = view.info.analysis.screw
+    oMw = frame_placement(machine, machine.workpiece, None)
+    rod = placement(window, f"{ROOT}/error_screw/axis")
+    np.testing.assert_allclose(rod[:3, 1], oMw.rotation @ s.direction, atol=1e-9)
+    offset = oMw.act(s.point) - rod[:3, 3]
+    assert np.linalg.norm(offset - np.dot(offset, rod[:3, 1]) * rod[:3, 1]) < 1e-9
+    assert any(p.startswith(f"{ROOT}/ghost/") for p in objects(window))
