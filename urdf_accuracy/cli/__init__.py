@@ -12,10 +12,10 @@ import warnings
 from collections.abc import Sequence
 
 from ..exceptions import UrdfAccuracyError
-from . import _check, _errormap, _info, _map, _report, _screw
+from . import _check, _errormap, _info, _map, _report, _screw, _view
 
 #: Subcommand modules, each with ``register(subparsers)`` setting ``func`` on its parser.
-COMMANDS = (_info, _screw, _errormap, _check, _report, _map)
+COMMANDS = (_info, _screw, _errormap, _check, _report, _view, _map)
 
 
 def build_parser() -> argparse.ArgumentParser:

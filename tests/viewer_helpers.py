@@ -1,0 +1,59 @@
+"""Helpers of the viewer tests: a meshcat window that records commands, and scene queries."""
+
+from __future__ import annotations
+
+import numpy as np
+
+ROOT = "/meshcat/urdf_accuracy"
+
+
+class FakeWindow:
+    """A meshcat window recording every command (no server, no ports)."""
+
+    def __init__(self):
+        self.commands: list[dict] = []
+
+    def send(self, command):
+        self.commands.append(command.lower())
+
+
+def transforms(window: FakeWindow) -> dict[str, np.ndarray]:
+    """The last transform set on each path (4 x 4)."""
+    out = {}
+    for c in window.commands:
+        if c["type"] == "set_transform":
+            out[c["path"]] = np.asarray(c["matrix"], float).reshape(4, 4).T
+        elif c["type"] == "delete":
+            for path in [p for p in out if p.startswith(c["path"])]:
+                del out[path]
+    return out
+
+
+def objects(window: FakeWindow) -> dict[str, dict]:
+    """The last object set on each path."""
+    out = {}
+    for c in window.commands:
+        if c["type"] == "set_object":
+            out[c["path"]] = c["object"]
+    return out
+
+
+def placement(window: FakeWindow, path: str) -> np.ndarray:
+    """Placement of a node in machine coordinates: the product of the transforms of the
+    nodes from below the framing group ``/meshcat/urdf_accuracy`` down to it."""
+    assert path.startswith(ROOT + "/")
+    table = transforms(window)
+    parts = path[len(ROOT) + 1 :].split("/")
+    out = np.eye(4)
+    for i in range(1, len(parts) + 1):
+        out = out @ table.get(ROOT + "/" + "/".join(parts[:i]), np.eye(4))
+    return out
+
+
+def properties(window: FakeWindow, path: str) -> dict[str, object]:
+    """The properties set on a path."""
+    return {
+        c["property"]: c["value"]
+        for c in window.commands
+        if c["type"] == "set_property" and c["path"] == path
+    }
