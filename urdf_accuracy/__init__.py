@@ -59,6 +59,13 @@ from .exceptions import (
     ViewOutputError,
     ViewServerError,
 )
+from .mapping import (
+    MappingDesign,
+    MappingResult,
+    UnitAccuracy,
+    map_accuracy,
+    read_mapping_config,
+)
 from .viewer import (
     View,
     errors_from_result,
@@ -66,13 +73,6 @@ from .viewer import (
     perturbed_link_placements,
     read_result_file,
     show,
-)
-from .mapping import (
-    MappingDesign,
-    MappingResult,
-    UnitAccuracy,
-    map_accuracy,
-    read_mapping_config,
 )
 from .workspace import (
     Contributions,
