@@ -26,8 +26,10 @@ def main() -> None:
     start = time.perf_counter()
     result = ua.monte_carlo_check(machine, tolerances, poses, target, samples=1000, seed=0)
     mc = time.perf_counter() - start
-    print(f"Monte Carlo, {result.n:,} pose-samples (1000 poses x 1000 draws): {mc:.2f} s "
-          f"({mc / result.n * 1e9:.0f} ns per pose-sample), yield {result.yield_:.4f}")
+    print(
+        f"Monte Carlo, {result.n:,} pose-samples (1000 poses x 1000 draws): {mc:.2f} s "
+        f"({mc / result.n * 1e9:.0f} ns per pose-sample), yield {result.yield_:.4f}"
+    )
 
     rng = np.random.default_rng(1)
     draws = rng.uniform(-1, 1, (2000, tolerances.size)) * tolerances
@@ -37,11 +39,15 @@ def main() -> None:
     t_batch = time.perf_counter() - start
     start = time.perf_counter()
     nominal = ua.tool_placement(machine, pose).translation
-    loop = np.stack([ua.perturbed_tool_placement(machine, d, pose).translation - nominal for d in draws])
+    loop = np.stack(
+        [ua.perturbed_tool_placement(machine, d, pose).translation - nominal for d in draws]
+    )
     t_loop = time.perf_counter() - start
     assert np.allclose(loop, batch.position[0], atol=1e-15)
-    print(f"Exact tool error of 2000 draws at one pose: batched numpy {t_batch * 1e3:.1f} ms, "
-          f"Pinocchio loop {t_loop * 1e3:.1f} ms, ratio {t_loop / t_batch:.0f}x (same results)")
+    print(
+        f"Exact tool error of 2000 draws at one pose: batched numpy {t_batch * 1e3:.1f} ms, "
+        f"Pinocchio loop {t_loop * 1e3:.1f} ms, ratio {t_loop / t_batch:.0f}x (same results)"
+    )
 
     start = time.perf_counter()
     emap = ua.error_map(machine, ua.grid_poses(machine, 10), tolerances=tolerances)
@@ -49,8 +55,10 @@ def main() -> None:
     start = time.perf_counter()
     ua.contribution_ranking(machine, tolerances, emap.poses)
     t_rank = time.perf_counter() - start
-    print(f"Worst-case error map, 10^3 grid: {t_map * 1e3:.0f} ms; contribution ranking: "
-          f"{t_rank * 1e3:.0f} ms")
+    print(
+        f"Worst-case error map, 10^3 grid: {t_map * 1e3:.0f} ms; contribution ranking: "
+        f"{t_rank * 1e3:.0f} ms"
+    )
 
 
 if __name__ == "__main__":

@@ -119,7 +119,8 @@ def test_read_allocation_paper_units(tmp_path, vmc):
     allocation = ua.read_allocation(vmc, path)
     lengths = [p.index for p in vmc.parameters if p.kind == "length"]
     np.testing.assert_allclose(allocation.tolerances[lengths], TOL[lengths] * 1e-3)
-    assert allocation.target == 2e-5
+    # the paper's dE bounds |w| (rad) with a value in mm: not a tool position target
+    assert allocation.target is None
 
 
 def test_cli_errormap_and_check(tmp_path, vmc, capsys):
@@ -166,7 +167,7 @@ def test_allocation_with_unknown_parameter(tmp_path, vmc):
     path.write_text(
         json.dumps({"formulation": "tolerance", "selected": {"variables": {"Q.dx": 1e-6}}})
     )
-    with pytest.raises(ua.ParameterNotFound, match="map.json: unknown error parameter 'Q.dx'"):
+    with pytest.raises(ua.ResultFileError, match="map.json: parameter 'Q.dx' of the selected design is not a parameter of machine 'vmc_3axis'"):
         ua.read_allocation(vmc, path)
 
 

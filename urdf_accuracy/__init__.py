@@ -33,6 +33,7 @@ from ._parameters import (
     read_errors_file,
     toml_from_errors,
 )
+from ._result_file import design_values, errors_from_result, read_result_file, worst_case_vertex
 from ._screw import ErrorScrew, screw_from_twist, twist_from_screw
 from ._sidecar import CostParameters, Function, Motion, Sidecar, read_sidecar, sidecar_path
 from ._units import format_quantity, parse_quantity
@@ -68,10 +69,8 @@ from .mapping import (
 )
 from .viewer import (
     View,
-    errors_from_result,
     nominal_link_placements,
     perturbed_link_placements,
-    read_result_file,
     show,
 )
 from .workspace import (
@@ -137,6 +136,7 @@ __all__ = [
     "ViewServerError",
     "analyze_errors",
     "contribution_ranking",
+    "design_values",
     "error_jacobian",
     "error_jacobians",
     "error_map",
@@ -176,5 +176,6 @@ __all__ = [
     "tool_point_jacobian",
     "twist_from_screw",
     "worst_case_errors",
+    "worst_case_vertex",
     "write_report",
 ]

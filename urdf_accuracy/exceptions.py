@@ -297,7 +297,7 @@ class MappingConfigError(UrdfAccuracyError, ValueError):
         super().__init__(f"{where}{setting}: {message}")
 
 
-class InfeasibleTarget(UrdfAccuracyError):  # noqa: N818 - named like the core errors
+class InfeasibleTarget(UrdfAccuracyError):
     """No allocation within the bounds meets the accuracy target.
 
     Attributes:

@@ -17,9 +17,9 @@ from pathlib import Path
 import numpy as np
 
 from .._analysis import analyze_errors
-from .._kinematics import error_jacobian, tool_placement, tool_point_jacobian
 from .._machine import Machine
 from .._parameters import COMPONENTS
+from .._result_file import worst_case_vertex
 from .._screw import screw_from_twist
 from ._contributions import contribution_ranking
 from ._errormap import error_map
@@ -129,17 +129,6 @@ def _fma_tree(machine: Machine) -> str:
     )
 
 
-def worst_errors(
-    machine: Machine, tolerances: np.ndarray, pose: Mapping[str, float], axis: int
-) -> np.ndarray:
-    """The errors at the box's vertex that makes the tool error along ``axis`` largest."""
-    q = machine.configuration(pose)
-    Jp = tool_point_jacobian(error_jacobian(machine, q), tool_placement(machine, q).translation)
-    signs = np.sign(Jp[axis])
-    signs[signs == 0] = 1.0
-    return signs * tolerances
-
-
 def write_report(
     machine: Machine,
     allocation: AllocationFile,
@@ -175,8 +164,7 @@ def write_report(
         seed=seed,
         orientation_target=allocation.orientation_target,
     )
-    axis = "xyz".index(contributions.worst_axis)
-    worst = worst_errors(machine, t, contributions.worst_pose, axis)
+    worst = worst_case_vertex(machine, t, contributions.worst_pose)
     analysis = analyze_errors(machine, worst, contributions.worst_pose)
 
     sections = []

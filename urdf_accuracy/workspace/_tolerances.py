@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -12,8 +11,7 @@ import numpy as np
 
 from .._kinematics import error_jacobian, tool_placement, tool_point_jacobian
 from .._machine import Machine
-from .._parameters import error_vector
-from ..exceptions import ErrorsFileError
+from .._result_file import design_values, read_result_file
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,45 +47,23 @@ def read_allocation(machine: Machine, path: str | os.PathLike) -> AllocationFile
     """Read the selected design of a mapping result as tolerances.
 
     The ``tolerance`` formulation stores tolerances in SI; the ``paper`` formulation stores the
-    paper's units (mm for lengths, rad for angles), converted here.
+    paper's units (mm for lengths, rad for angles), converted here (see
+    :func:`urdf_accuracy.design_values`).
 
     Raises:
-        ErrorsFileError: The file is missing, not JSON, or has no ``selected.variables``.
-        ParameterNotFound: A variable that is not a parameter of this machine.
+        ResultFileError: The file is missing, not JSON, or its selected design does not fit
+            the machine.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise ErrorsFileError(str(path), "no such file; give the JSON of `urdf-accuracy map --out`")
-    try:
-        content = json.loads(path.read_text(encoding="utf-8"))
-    except ValueError as exc:
-        raise ErrorsFileError(str(path), f"is not JSON: {exc}") from None
-    try:
-        variables = content["selected"]["variables"]
-        formulation = content.get("formulation", "tolerance")
-    except (KeyError, TypeError, AttributeError):
-        raise ErrorsFileError(
-            str(path), "has no selected.variables: is it the JSON of `urdf-accuracy map`?"
-        ) from None
-    if not isinstance(variables, Mapping):
-        raise ErrorsFileError(str(path), "selected.variables must map parameter names to values")
-    values = dict(variables)
-    if formulation == "paper":  # the paper's units: mm and rad
-        kinds = {p.name: p.kind for p in machine.parameters}
-        values = {
-            k: (float(v) * 1e-3 if kinds.get(k) == "length" else v) for k, v in values.items()
-        }
-    tolerances = error_vector(machine, values, source=str(path))
-    if np.any(tolerances < 0):
-        raise ErrorsFileError(str(path), "tolerances must not be negative")
+    content = read_result_file(path)
+    tolerances, formulation = design_values(machine, content, str(path))
     settings = content.get("settings") or {}
-    target = settings.get("target")
+    target = settings.get("target") if formulation == "tolerance" else None
     orientation = settings.get("orientation_target")
     poses = content.get("poses")
     return AllocationFile(
-        path=path,
+        path=Path(path),
         formulation=formulation,
-        tolerances=tolerances,
+        tolerances=np.abs(tolerances),
         poses=[dict(p) for p in poses] if poses else None,
         target=float(target) if isinstance(target, (int, float)) else None,
         orientation_target=float(orientation) if isinstance(orientation, (int, float)) else None,

@@ -1,4 +1,6 @@
-"""Errors to show from a mapping result (``urdf-accuracy map --out result.json``).
+"""Reading a mapping result (``urdf-accuracy map --out result.json``): its selected design.
+
+One reader for every command that takes ``--result`` (view, errormap, check, report).
 
 The result's ``"selected"`` design holds ``"variables"``: ``{<joint>.<component>: value}``.
 
@@ -21,9 +23,9 @@ from pathlib import Path
 
 import numpy as np
 
-from .._kinematics import error_jacobian, tool_placement, tool_point_jacobian
-from .._machine import Machine
-from ..exceptions import ResultFileError
+from ._kinematics import error_jacobian, tool_placement, tool_point_jacobian
+from ._machine import Machine
+from .exceptions import ResultFileError
 
 FORMULATIONS = ("paper", "tolerance")
 
@@ -50,30 +52,25 @@ def read_result_file(path: str | os.PathLike) -> dict[str, object]:
     return content
 
 
-def errors_from_result(
-    machine: Machine,
-    result: Mapping[str, object] | str | os.PathLike,
-    q: Mapping[str, object] | None = None,
-) -> np.ndarray:
-    """The error vector (shape (len(machine.parameters),), SI) of a mapping result's selected design.
+def design_values(
+    machine: Machine, result: Mapping[str, object], source: str = "the mapping result"
+) -> tuple[np.ndarray, str]:
+    """The selected design's values in SI and the formulation.
 
     Args:
         machine: The machine the result was computed for.
-        result: The result (a parsed JSON object) or the path of its JSON file.
-        q: The pose (``{joint: value}``), for the worst-case signs of ``tolerance``.
+        result: The parsed JSON object.
+        source: Where it came from, named in messages.
 
     Returns:
-        The errors: see the module docstring for each formulation.
+        ``(values, formulation)``: values of shape (len(machine.parameters),), SI (the paper
+        formulation's lengths converted from mm); tolerances for ``tolerance``.
 
     Raises:
         ResultFileError: No ``formulation`` or ``selected.variables``, an unknown
             formulation, a parameter the machine does not have, a value that is not a finite
             number or a negative tolerance.
     """
-    source = "the mapping result"
-    if not isinstance(result, Mapping):
-        source = str(result)
-        result = read_result_file(result)
     formulation = result.get("formulation")
     if formulation not in FORMULATIONS:
         raise ResultFileError(
@@ -103,15 +100,55 @@ def errors_from_result(
         if formulation == "paper" and parameter.kind == "length":
             value = value * 1e-3  # mm -> m
         values[parameter.index] = float(value)
-    if formulation == "paper":
-        return values
-    negative = [n for n, v in variables.items() if v < 0]
-    if negative:
-        raise ResultFileError(source, f"tolerances must be >= 0; negative: {', '.join(negative)}")
+    if formulation == "tolerance":
+        negative = [n for n, v in variables.items() if v < 0]
+        if negative:
+            raise ResultFileError(
+                source, f"tolerances must be >= 0; negative: {', '.join(negative)}"
+            )
+    return values, formulation
+
+
+def worst_case_vertex(
+    machine: Machine, tolerances: np.ndarray, q: Mapping[str, object] | None = None
+) -> np.ndarray:
+    """The errors at the tolerance box's vertex that is worst for the tool at the pose.
+
+    The workpiece axis i along which the first-order worst case ``sum_k |Jp_ik| t_k`` is
+    largest (Jp the tool-point Jacobian), and ``eps_k = sign(Jp_ik) t_k``.
+    """
     config = machine.configuration(q)
     J = error_jacobian(machine, config)
     Jp = tool_point_jacobian(J, np.asarray(tool_placement(machine, config).translation))
-    worst = np.abs(Jp) @ values
+    worst = np.abs(Jp) @ tolerances
     row = Jp[int(np.argmax(worst))]
     signs = np.where(row < 0, -1.0, 1.0)
-    return signs * values
+    return signs * tolerances
+
+
+def errors_from_result(
+    machine: Machine,
+    result: Mapping[str, object] | str | os.PathLike,
+    q: Mapping[str, object] | None = None,
+) -> np.ndarray:
+    """The errors to show for a mapping result's selected design, SI, shape (n,).
+
+    Args:
+        machine: The machine the result was computed for.
+        result: The result (a parsed JSON object) or the path of its JSON file.
+        q: The pose (``{joint: value}``), for the worst-case signs of ``tolerance``.
+
+    Returns:
+        The errors: see the module docstring for each formulation.
+
+    Raises:
+        ResultFileError: See :func:`design_values`.
+    """
+    source = "the mapping result"
+    if not isinstance(result, Mapping):
+        source = str(result)
+        result = read_result_file(result)
+    values, formulation = design_values(machine, result, source)
+    if formulation == "paper":
+        return values
+    return worst_case_vertex(machine, values, q)
