@@ -167,7 +167,10 @@ def test_allocation_with_unknown_parameter(tmp_path, vmc):
     path.write_text(
         json.dumps({"formulation": "tolerance", "selected": {"variables": {"Q.dx": 1e-6}}})
     )
-    with pytest.raises(ua.ResultFileError, match="map.json: parameter 'Q.dx' of the selected design is not a parameter of machine 'vmc_3axis'"):
+    with pytest.raises(
+        ua.ResultFileError,
+        match="map.json: parameter 'Q.dx' of the selected design is not a parameter of machine 'vmc_3axis'",
+    ):
         ua.read_allocation(vmc, path)
 
 
@@ -211,3 +214,37 @@ def test_report_holds_every_section(tmp_path, vmc, capsys):
     assert page.count("data:image/png;base64,") == 5  # front, map, contributions, histogram, screw
     assert 'src="http' not in page and "<script" not in page  # self-contained
     assert "(um)" in page and "Yield within the target of 20 um" in page
+
+
+@pytest.fixture(scope="module")
+def mapped(tmp_path_factory):
+    machine = ua.load_machine(VMC)
+    result = ua.map_accuracy(
+        machine, "tolerance", target="15um", poses=20, pop=40, gen=15, seed=2, reference_levels=20
+    )
+    path = tmp_path_factory.mktemp("map") / "map.json"
+    result.write(path)
+    return machine, result, path
+
+
+def test_error_map_agrees_with_the_mapping(mapped, capsys):
+    machine, result, path = mapped
+    accuracy = result.selected.objectives["accuracy"]
+    assert main(["errormap", str(VMC), "--result", str(path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert len(out["points"]) == len(result.poses)  # the mapping's own poses
+    assert max(out["max"][a] for a in "xyz") == pytest.approx(accuracy, rel=1e-9)
+
+
+def test_monte_carlo_of_a_mapping_result(mapped, capsys):
+    machine, result, path = mapped
+    assert main(["check", str(VMC), "--result", str(path), "--samples", "300", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["target"] == pytest.approx(15e-6)
+    assert out["yield"] == 1.0  # a feasible worst-case allocation keeps every draw in target
+    assert out["percentiles"]["max"] <= result.selected.objectives["accuracy"] * 1.001
+    allocation = ua.read_allocation(machine, path)
+    scaled = ua.monte_carlo_check(
+        machine, 2.5 * allocation.tolerances, allocation.poses, 15e-6, samples=300
+    )
+    assert scaled.yield_ < out["yield"]
