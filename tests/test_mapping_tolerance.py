@@ -17,9 +17,10 @@ from urdf_accuracy import (
     tool_placement,
     tool_point_jacobian,
 )
+from urdf_accuracy import sample_poses as workspace_poses
 from urdf_accuracy.mapping._cost import CostModel, cost_model_from_config
 from urdf_accuracy.mapping._exact import solve_level
-from urdf_accuracy.mapping._tolerance import ToleranceFormulation, workspace_poses
+from urdf_accuracy.mapping._tolerance import ToleranceFormulation
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
 ARM = 0.25  # m, tool point above the slide's frame

@@ -228,7 +228,7 @@ def mapped(tmp_path_factory):
 
 
 def test_error_map_agrees_with_the_mapping(mapped, capsys):
-    machine, result, path = mapped
+    _, result, path = mapped
     accuracy = result.selected.objectives["accuracy"]
     assert main(["errormap", str(VMC), "--result", str(path), "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

@@ -33,6 +33,7 @@ from ._parameters import (
     read_errors_file,
     toml_from_errors,
 )
+from ._poses import grid_poses, sample_poses
 from ._result_file import design_values, errors_from_result, read_result_file, worst_case_vertex
 from ._screw import ErrorScrew, screw_from_twist, twist_from_screw
 from ._sidecar import CostParameters, Function, Motion, Sidecar, read_sidecar, sidecar_path
@@ -79,11 +80,9 @@ from .workspace import (
     MonteCarloResult,
     contribution_ranking,
     error_map,
-    grid_poses,
     monte_carlo_check,
     plot_error_screw,
     read_allocation,
-    sample_poses,
     worst_case_errors,
     write_report,
 )

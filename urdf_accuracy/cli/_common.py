@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from collections.abc import Sequence
 
 import numpy as np
 
+from .._json import json_ready
 from .._machine import Machine, load_machine
 from ..exceptions import QuantityError
 
@@ -136,23 +136,9 @@ def pose_from_args(pairs: Sequence[str]) -> dict[str, object]:
     return out
 
 
-def _clean(value: object) -> object:
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _clean(value.tolist())
-    if isinstance(value, np.generic):
-        return _clean(value.item())
-    return value
-
-
 def print_json(value: object) -> None:
     """Print JSON (infinities and NaN as null)."""
-    json.dump(_clean(value), sys.stdout, indent=2, allow_nan=False)
+    json.dump(json_ready(value), sys.stdout, indent=2, allow_nan=False)
     sys.stdout.write("\n")
 
 

@@ -6,9 +6,10 @@ import argparse
 import sys
 
 from .._machine import Machine
+from .._poses import grid_poses, sample_poses
 from .._units import parse_quantity
 from ..exceptions import UrdfAccuracyError
-from ..workspace import AllocationFile, grid_poses, read_allocation, sample_poses
+from ..workspace import AllocationFile, read_allocation
 
 
 def add_pose_set_arguments(parser: argparse.ArgumentParser, default_samples: int = 500) -> None:
@@ -20,7 +21,7 @@ def add_pose_set_arguments(parser: argparse.ArgumentParser, default_samples: int
         type=int,
         metavar="N",
         default=None,
-        help=f"N poses: the corners of the joint limits, then a seeded sample (default: the "
+        help=f"the corners of the joint limits and N seeded random poses (default: the "
         f"mapping result's poses, else {default_samples})",
     )
     parser.add_argument("--seed", type=int, default=0, help="seed of the sampled poses (default 0)")

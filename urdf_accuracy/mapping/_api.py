@@ -10,6 +10,7 @@ import numpy as np
 from pymoo.indicators.hv import HV
 
 from .._machine import Machine, load_machine
+from .._poses import sample_poses
 from .._units import parse_quantity
 from ..exceptions import MappingConfigError, QuantityError
 from ._cost import bounds_from_config, check_positive, cost_model_from_config
@@ -25,7 +26,7 @@ from ._paper import (
     PaperFormulation,
 )
 from ._result import MappingDesign, MappingResult, UnitAccuracy, knee_index
-from ._tolerance import ToleranceFormulation, workspace_poses
+from ._tolerance import ToleranceFormulation
 
 FORMULATIONS = ("paper", "tolerance")
 SELECTIONS = ("knee", "cheapest")
@@ -360,7 +361,7 @@ def _tolerance(machine, target, orientation_target, bounds, cost, poses, corners
     if isinstance(poses, (int, np.integer)) and not isinstance(poses, bool):
         if poses < 0:
             raise MappingConfigError("poses", poses, "give a number of poses >= 0")
-        pose_list = workspace_poses(machine, int(poses), seed, corners)
+        pose_list = sample_poses(machine, int(poses), seed, corners)
     else:
         pose_list = [machine.positions(p) for p in poses]
     if not pose_list:

@@ -5,13 +5,13 @@ from __future__ import annotations
 import csv
 import io
 import json
-import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from .._json import json_ready
 from ..exceptions import MappingConfigError
 
 
@@ -183,7 +183,7 @@ class MappingResult:
             )
         if self.paper_design is not None:
             out["paper_design"] = self.paper_design.to_dict()
-        return _clean(out)
+        return json_ready(out)
 
     def to_json(self) -> str:
         """The JSON text of :meth:`to_dict`."""
@@ -237,20 +237,6 @@ class MappingResult:
             return None
         ref = self.reference_front[np.argsort(self.reference_front[:, 1])]
         return float(np.interp(accuracy, ref[:, 1], ref[:, 0]))
-
-
-def _clean(value: object) -> object:
-    if isinstance(value, float) and not math.isfinite(value):
-        return None
-    if isinstance(value, dict):
-        return {str(k): _clean(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return _clean(value.tolist())
-    if isinstance(value, np.generic):
-        return _clean(value.item())
-    return value
 
 
 def knee_index(F: np.ndarray) -> int:

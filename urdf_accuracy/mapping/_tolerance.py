@@ -15,7 +15,6 @@ problem is convex and :mod:`._exact` solves it exactly.
 
 from __future__ import annotations
 
-import itertools
 from collections.abc import Mapping, Sequence
 
 import numpy as np
@@ -26,42 +25,8 @@ from .._parameters import ErrorParameter
 from ..exceptions import InfeasibleTarget
 from ._cost import CostModel
 
+
 #: Corners of the joint box are included while the box has at most this many bounded axes.
-MAX_CORNER_AXES = 10
-
-
-def workspace_poses(
-    machine: Machine, n: int, seed: int, corners: bool = True
-) -> list[dict[str, float]]:
-    """Poses over the workspace: the corners of the joint limits, then n random poses.
-
-    Args:
-        machine: The machine.
-        n: Number of poses drawn uniformly within the limits (continuous joints: a full turn).
-        seed: Seed of the draw.
-        corners: Include every combination of lower and upper limits of the bounded settable
-            units (if there are at most ``MAX_CORNER_AXES`` of them; else only the all-lower
-            and all-upper corners).
-
-    Returns:
-        ``[{joint: position (m or rad)}]`` for the settable units.
-    """
-    home = machine.home_positions()
-    out: list[dict[str, float]] = []
-    if corners:
-        bounded = [u for u in machine.units if u.mimic is None and u.lower is not None]
-        if len(bounded) <= MAX_CORNER_AXES:
-            combos = itertools.product(*[(u.lower, u.upper) for u in bounded])
-        else:
-            combos = iter([[u.lower for u in bounded], [u.upper for u in bounded]])
-        for combo in combos:
-            pose = dict(home)
-            pose.update({u.name: float(v) for u, v in zip(bounded, combo, strict=True)})
-            out.append(pose)
-    out += machine.random_positions(np.random.default_rng(seed), n)
-    return out
-
-
 def pose_jacobians(
     machine: Machine, poses: Sequence[Mapping[str, float]]
 ) -> tuple[np.ndarray, np.ndarray]:

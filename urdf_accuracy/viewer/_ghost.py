@@ -12,17 +12,8 @@ from collections.abc import Mapping
 import numpy as np
 import pinocchio as pin
 
-from .._kinematics import perturbed_model
+from .._kinematics import _q, perturbed_model
 from .._machine import Machine
-
-
-def _config(machine: Machine, q: np.ndarray | Mapping[str, object] | None) -> np.ndarray:
-    if q is None or isinstance(q, Mapping):
-        return machine.configuration(q)
-    q = np.asarray(q, dtype=float)
-    if q.shape != (machine.model.nq,):
-        raise ValueError(f"a configuration vector has shape ({machine.model.nq},), got {q.shape}")
-    return q
 
 
 def _link_placements(machine: Machine, model: pin.Model, q: np.ndarray) -> dict[str, pin.SE3]:
@@ -55,7 +46,7 @@ def nominal_link_placements(
     Returns:
         ``{link: placement}`` for every link, in file order.
     """
-    return _link_placements(machine, machine.model, _config(machine, q))
+    return _link_placements(machine, machine.model, _q(machine, q))
 
 
 def perturbed_link_placements(
@@ -97,4 +88,4 @@ def perturbed_kinematics(
         q: A configuration vector (shape (nq,)), ``{joint: position}`` or None for home.
         scale: Factor the error vector is multiplied by.
     """
-    return perturbed_model(machine, scale * np.asarray(errors, dtype=float), _config(machine, q))
+    return perturbed_model(machine, scale * np.asarray(errors, dtype=float), _q(machine, q))

@@ -3,7 +3,6 @@
 from ._contributions import Contributions, contribution_ranking
 from ._errormap import ErrorMap, error_map
 from ._montecarlo import MonteCarloResult, monte_carlo_check
-from ._poses import grid_poses, sample_poses
 from ._report import write_report
 from ._screwplot import plot_error_screw
 from ._tolerances import AllocationFile, read_allocation, worst_case_errors
@@ -15,11 +14,9 @@ __all__ = [
     "MonteCarloResult",
     "contribution_ranking",
     "error_map",
-    "grid_poses",
     "monte_carlo_check",
     "plot_error_screw",
     "read_allocation",
-    "sample_poses",
     "worst_case_errors",
     "write_report",
 ]
