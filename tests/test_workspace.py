@@ -248,3 +248,28 @@ def test_monte_carlo_of_a_mapping_result(mapped, capsys):
         machine, 2.5 * allocation.tolerances, allocation.poses, 15e-6, samples=300
     )
     assert scaled.yield_ < out["yield"]
+
+
+def test_errormap_contributions(mapped, capsys, tmp_path):
+    _, result, path = mapped
+    chart = tmp_path / "chart.png"
+    assert main(["errormap", str(VMC), "--result", str(path), "--chart", str(chart), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    totals = out["contributions"]["totals"]
+    assert totals["worst_case"] == pytest.approx(result.selected.objectives["accuracy"], rel=1e-9)
+    shares = [p["worst_case"] for p in out["contributions"]["parameters"]]
+    assert sum(shares) == pytest.approx(totals["worst_case"])
+    assert chart.stat().st_size > 10_000
+    assert main(["errormap", str(VMC), "--result", str(path)]) == 0
+    assert "share (%)" in capsys.readouterr().out
+
+
+def test_chart_needs_a_result(tmp_path, capsys):
+    errors = tmp_path / "e.toml"
+    errors.write_text('"X.dx" = "1um"\n')
+    assert (
+        main(["errormap", str(VMC), "--errors", str(errors), "--chart", str(tmp_path / "c.png")])
+        == 2
+    )
+    assert "--chart needs --result" in capsys.readouterr().err
+    assert not (tmp_path / "c.png").exists()

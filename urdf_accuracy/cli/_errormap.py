@@ -7,7 +7,8 @@ import argparse
 import numpy as np
 
 from .._parameters import error_vector, read_errors_file
-from ..workspace import error_map
+from ..exceptions import UrdfAccuracyError
+from ..workspace import contribution_ranking, error_map
 from ._common import add_machine_arguments, machine_from_args, print_json, table, vector
 from ._workspace_args import add_pose_set_arguments, allocation_from_args, poses_from_args
 
@@ -28,6 +29,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     )
     add_pose_set_arguments(parser)
     parser.add_argument("--plot", metavar="FILE.png", help="write a PNG of the error map")
+    parser.add_argument(
+        "--chart",
+        metavar="FILE.png",
+        help="with --result: write a bar chart of the contributions of parameters and units",
+    )
     parser.add_argument("--json", action="store_true", help="print JSON (m)")
     parser.set_defaults(func=run)
 
@@ -44,10 +50,20 @@ def run(args: argparse.Namespace) -> int:
         allocation = allocation_from_args(machine, args.result)
         poses = poses_from_args(machine, args, allocation)
         result = error_map(machine, poses, tolerances=allocation.tolerances)
+    if args.chart and allocation is None:
+        raise UrdfAccuracyError("--chart needs --result: contributions are shares of tolerances")
+    contributions = (
+        contribution_ranking(machine, allocation.tolerances, poses) if allocation else None
+    )
     if args.plot:
         result.plot(args.plot)
+    if args.chart:
+        contributions.plot(args.chart)
     if args.json:
-        print_json(result.to_dict())
+        out = result.to_dict()
+        if contributions is not None:
+            out["contributions"] = contributions.to_dict()
+        print_json(out)
         return 0
     what = (
         "exact error of the given errors"
@@ -77,6 +93,55 @@ def run(args: argparse.Namespace) -> int:
     )
     if result.kind == "worst_case":
         print(f"Accuracy (max over poses and axes): {np.max(result.worst_axis) / um:.4g} um")
-    if args.plot:
-        print(f"Plot written to {args.plot}")
+    if contributions is not None:
+        print(contribution_report(contributions))
+    for label, path in (("Plot", args.plot), ("Chart", args.chart)):
+        if path:
+            print(f"{label} written to {path}")
     return 0
+
+
+def contribution_report(c) -> str:
+    """The contribution tables: what to tighten first, what can be loosened."""
+    um = 1e-6
+    total, rss = c.worst_case.sum(), c.rss.sum()
+    lines = [
+        "",
+        f"Contributions at the worst pose, along {c.worst_axis}: worst case {total / um:.4g} um, "
+        f"RSS {rss / um:.4g} um (shares sum to these totals)",
+    ]
+    index = {name: i for i, name in enumerate(c.parameters)}
+    rows = [
+        [
+            name,
+            f"{share / um:.4g}",
+            f"{100 * share / total:.1f}" if total else "-",
+            f"{c.rss[index[name]] / um:.4g}",
+            f"{c.workspace_worst_case[index[name]] / um:.4g}",
+        ]
+        for name, share in c.ranking()[:12]
+    ]
+    lines.append(
+        table(
+            ["parameter", "worst case (um)", "share (%)", "RSS share (um)", "workspace mean (um)"],
+            rows,
+        )
+    )
+    units = c.by_unit(c.worst_case)
+    mean = c.by_unit(c.workspace_worst_case)
+    lines.append("")
+    lines.append(
+        table(
+            ["unit", "worst case (um)", "share (%)", "workspace mean (um)"],
+            [
+                [
+                    u,
+                    f"{v / um:.4g}",
+                    f"{100 * v / total:.1f}" if total else "-",
+                    f"{mean[u] / um:.4g}",
+                ]
+                for u, v in sorted(units.items(), key=lambda item: -item[1])
+            ],
+        )
+    )
+    return "\n".join(lines)
