@@ -327,3 +327,17 @@ def _amount(value: float, unit: str) -> str:
         kind = "length" if unit == "m" else "angle"
         return f"{format_quantity(value, kind, 6)} ({value:.6g} {unit})"
     return f"{value:.6g} {unit}".rstrip()
+
+
+class OutputFileError(UrdfAccuracyError):
+    """An output file that cannot or must not be written (checked before any work is done).
+
+    Attributes:
+        path: The file.
+        reason: What is wrong.
+    """
+
+    def __init__(self, path: str, reason: str):
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"{self.path}: {reason}")
