@@ -95,7 +95,8 @@ def test_tolerance_result_takes_the_worst_signs(tmp_path, vmc):
         "Z.dz": 2e-6,
     }
     pose = {"X": "100mm", "Y": "50mm", "Z": "300mm"}
-    errors = ua.errors_from_result(vmc, _result(tmp_path, "tolerance", tolerances), pose)
+    design = dict.fromkeys(vmc.parameter_names, 0.0) | tolerances  # a result holds every parameter
+    errors = ua.errors_from_result(vmc, _result(tmp_path, "tolerance", design), pose)
     np.testing.assert_allclose(np.abs(errors), np.abs(ua.error_vector(vmc, tolerances)))
     # Brute force over the vertices of the tolerance box, exact model: the chosen signs give
     # the largest tool position error along any workpiece axis.
@@ -202,7 +203,11 @@ def test_cli_writes_the_static_page(tmp_path, capsys):
 
 
 def test_cli_result_and_scale(tmp_path, capsys):
-    result = _result(tmp_path, "tolerance", {"X.dy": 4e-6, "Y.da": 2e-5})
+    result = _result(
+        tmp_path,
+        "tolerance",
+        dict.fromkeys(ua.load_machine(VMC).parameter_names, 0.0) | {"X.dy": 4e-6, "Y.da": 2e-5},
+    )
     out = tmp_path / "v.html"
     code = main(
         [

@@ -273,3 +273,14 @@ def test_chart_needs_a_result(tmp_path, capsys):
     )
     assert "--chart needs --result" in capsys.readouterr().err
     assert not (tmp_path / "c.png").exists()
+
+
+def test_result_of_another_machine_is_refused(mapped, pallet, capsys):
+    _, _, path = mapped
+    with pytest.raises(ua.ResultFileError, match="not a parameter of machine 'pallet_changer'"):
+        ua.read_allocation(pallet, path)
+    hmc = ua.load_machine(VMC.parent / "hmc_4axis.urdf", sidecar=False)
+    with pytest.raises(ua.ResultFileError, match=r"no value for 6 parameter\(s\) of machine .*B\.dx.*computed for .*vmc_3axis.urdf"):
+        ua.read_allocation(hmc, path)
+    assert main(["errormap", str(VMC.parent / "hmc_4axis.urdf"), "--no-sidecar", "--result", str(path), "--grid", "3"]) == 2
+    assert "computed for" in capsys.readouterr().err

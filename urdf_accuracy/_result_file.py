@@ -106,6 +106,17 @@ def design_values(
             raise ResultFileError(
                 source, f"tolerances must be >= 0; negative: {', '.join(negative)}"
             )
+    missing = [name for name in by_name if name not in variables]
+    if missing:
+        settings = result.get("settings")
+        made_for = settings.get("machine") if isinstance(settings, Mapping) else None
+        raise ResultFileError(
+            source,
+            f"the selected design has no value for {len(missing)} parameter(s) of machine "
+            f"{machine.name!r} ({', '.join(missing[:6])}{', ...' if len(missing) > 6 else ''})"
+            + (f"; the result was computed for {made_for}" if made_for else "")
+            + ": map this machine (with the same error groups) first",
+        )
     return values, formulation
 
 
