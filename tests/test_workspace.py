@@ -280,7 +280,72 @@ def test_result_of_another_machine_is_refused(mapped, pallet, capsys):
     with pytest.raises(ua.ResultFileError, match="not a parameter of machine 'pallet_changer'"):
         ua.read_allocation(pallet, path)
     hmc = ua.load_machine(VMC.parent / "hmc_4axis.urdf", sidecar=False)
-    with pytest.raises(ua.ResultFileError, match=r"no value for 6 parameter\(s\) of machine .*B\.dx.*computed for .*vmc_3axis.urdf"):
+    with pytest.raises(
+        ua.ResultFileError,
+        match=r"no value for 6 parameter\(s\) of machine .*B\.dx.*computed for .*vmc_3axis.urdf",
+    ):
         ua.read_allocation(hmc, path)
-    assert main(["errormap", str(VMC.parent / "hmc_4axis.urdf"), "--no-sidecar", "--result", str(path), "--grid", "3"]) == 2
+    assert (
+        main(
+            [
+                "errormap",
+                str(VMC.parent / "hmc_4axis.urdf"),
+                "--no-sidecar",
+                "--result",
+                str(path),
+                "--grid",
+                "3",
+            ]
+        )
+        == 2
+    )
     assert "computed for" in capsys.readouterr().err
+
+
+def test_outputs_checked_before_work_and_never_replace_user_files(tmp_path, vmc, capsys):
+    path = _result_file(tmp_path, vmc)
+    base = ["errormap", str(VMC), "--result", str(path), "--grid", "2"]
+    cases = [
+        (["--plot", str(tmp_path / "none" / "a.png")], "does not exist"),
+        (["--plot", str(tmp_path / "a.txt")], "--plot must end in .png"),
+        (["--chart", str(path)], "--chart must end in .png"),
+    ]
+    for extra, match in cases:
+        assert main(base + extra) == 2
+        assert match in capsys.readouterr().err
+    mine = tmp_path / "mine.png"
+    mine.write_bytes(b"\x89PNG\r\n\x1a\n not ours")
+    assert main([*base, "--plot", str(mine)]) == 2
+    assert "was not written by urdf-accuracy; not replacing it" in capsys.readouterr().err
+    assert mine.read_bytes().endswith(b"not ours")
+    ours = tmp_path / "ours.png"
+    assert main([*base, "--plot", str(ours)]) == 0
+    assert main([*base, "--plot", str(ours)]) == 0  # a figure of ours may be replaced
+    capsys.readouterr()
+    folder = tmp_path / "rep"
+    folder.mkdir()
+    (folder / "report.html").write_text("<html>my notes</html>")
+    report = ["report", str(VMC), "--result", str(path), "--poses", "5", "--samples", "10"]
+    assert main([*report, "--out", str(folder)]) == 2
+    assert "not replacing it" in capsys.readouterr().err
+    assert (folder / "report.html").read_text() == "<html>my notes</html>"
+    assert main([*report, "--out", str(path)]) == 2
+    assert "is a file; give a folder" in capsys.readouterr().err
+    fresh = tmp_path / "fresh"
+    assert main([*report[:-1], "0", "--out", str(fresh)]) == 2
+    assert "--samples must be at least 1" in capsys.readouterr().err and not fresh.exists()
+    assert main([*report, "--out", str(fresh)]) == 0
+    assert main([*report, "--out", str(fresh)]) == 0  # our own report may be replaced
+
+
+def test_check_options(tmp_path, vmc, capsys):
+    path = _result_file(tmp_path, vmc)
+    assert main(["check", str(VMC), "--result", str(path), "--k", "2"]) == 2
+    assert "--k applies to --dist normal only" in capsys.readouterr().err
+    assert (
+        main(["check", str(VMC), "--result", str(path), "--poses", "10000", "--samples", "10000"])
+        == 2
+    )
+    assert "pose-samples; at most 50,000,000" in capsys.readouterr().err
+    assert main(["errormap", str(VMC), "--result", str(path), "--grid", "200"]) == 2
+    assert "--poses" in capsys.readouterr().err

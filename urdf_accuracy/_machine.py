@@ -352,6 +352,17 @@ class Machine:
                 out[unit.name] = float(q[joint.idx_q])
         return out
 
+    def format_positions(self, positions: Mapping[str, float]) -> str:
+        """Joint positions as text with units: ``X = 150 mm, C = 30 deg``."""
+        parts = []
+        for name, value in positions.items():
+            unit = self._units_by_name.get(name)
+            if unit is not None and not unit.is_linear:
+                parts.append(f"{name} = {math.degrees(value):.4g} deg")
+            else:
+                parts.append(f"{name} = {value * 1e3:.4g} mm")
+        return ", ".join(parts) or "-"
+
     def random_positions(self, rng: np.random.Generator, n: int) -> list[dict[str, float]]:
         """N joint positions drawn uniformly within the limits (continuous joints: a turn)."""
         draws = []

@@ -40,7 +40,7 @@ def grid_poses(machine: Machine, n: int) -> list[dict[str, float]]:
     if n ** len(ranges) > 1_000_000:
         raise UrdfAccuracyError(
             f"a grid of {n} positions over {len(ranges)} joints is {n ** len(ranges)} poses; "
-            "give a smaller --grid or use --samples"
+            "give a smaller --grid, or sample the workspace with --poses"
         )
     axes = [np.linspace(low, high, n) for low, high in ranges.values()]
     return [

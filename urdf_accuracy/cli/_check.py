@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 
+from ..exceptions import UrdfAccuracyError
 from ..workspace import monte_carlo_check
 from ._common import add_machine_arguments, machine_from_args, print_json, table
 from ._workspace_args import (
@@ -37,7 +38,10 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help="distribution within the tolerances (default uniform)",
     )
     parser.add_argument(
-        "--k", type=float, default=3.0, help="normal: the tolerance is k sigma (default 3)"
+        "--k",
+        type=float,
+        default=None,
+        help="with --dist normal: the tolerance is k sigma (default 3)",
     )
     parser.add_argument(
         "--target", help="position target with a unit, e.g. 10um (default: the result's)"
@@ -48,6 +52,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
+    if args.k is not None and args.dist != "normal":
+        raise UrdfAccuracyError("--k applies to --dist normal only (uniform draws fill [-t, t])")
     machine = machine_from_args(args)
     allocation = allocation_from_args(machine, args.result)
     poses = poses_from_args(machine, args, allocation)
@@ -59,7 +65,7 @@ def run(args: argparse.Namespace) -> int:
         target,
         samples=args.samples,
         distribution=args.dist,
-        k=args.k,
+        k=3.0 if args.k is None else args.k,
         orientation_target=allocation.orientation_target,
         seed=args.seed,
         progress=Progress("Monte Carlo", not args.json),

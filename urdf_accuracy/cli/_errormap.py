@@ -6,6 +6,7 @@ import argparse
 
 import numpy as np
 
+from .._outputs import check_output
 from .._parameters import error_vector, read_errors_file
 from ..exceptions import UrdfAccuracyError
 from ..workspace import contribution_ranking, error_map
@@ -40,6 +41,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
+    for option, path in (("--plot", args.plot), ("--chart", args.chart)):
+        if path:
+            check_output(path, (".png",), option, [args.urdf, args.errors, args.result])
     machine = machine_from_args(args)
     allocation = None
     if args.errors:
@@ -87,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
     print(table(["", "x", "y", "z", "|dp|" if result.kind == "errors" else "|dp| bound"], rows))
     worst = result.worst_pose
     print(
-        f"Worst pose: {', '.join(f'{k}={v:.4g}' for k, v in worst.items())} (m, rad); tool at "
+        f"Worst pose: {machine.format_positions(worst)}; tool at "
         f"{vector(result.tool_positions[result.worst_index], 1e-3)} mm, error "
         f"{vector(result.errors[result.worst_index], um)} um"
     )

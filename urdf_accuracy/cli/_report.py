@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import argparse
 
+from .._outputs import check_output_folder
+from ..exceptions import UrdfAccuracyError
 from ..workspace import write_report
 from ._common import add_machine_arguments, machine_from_args
 from ._workspace_args import (
@@ -33,6 +35,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
+    check_output_folder(args.out, "--out", "report.html")
+    if args.samples < 1:
+        raise UrdfAccuracyError(f"--samples must be at least 1, got {args.samples}")
     machine = machine_from_args(args)
     allocation = allocation_from_args(machine, args.result)
     poses = poses_from_args(machine, args, allocation)

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._machine import Machine
+from .._outputs import PNG_METADATA
 from ._tolerances import point_jacobians
 
 AXES = ("x", "y", "z")
@@ -102,7 +103,7 @@ class Contributions:
         ax2.set_title("Per meta-action unit")
         ax2.legend()
         fig.tight_layout()
-        fig.savefig(path, dpi=110)
+        fig.savefig(path, dpi=110, metadata=PNG_METADATA)
         plt.close(fig)
 
 

@@ -10,6 +10,7 @@ import numpy as np
 from .._batch import tool_errors_exact
 from .._kinematics import tool_placement
 from .._machine import Machine
+from .._outputs import PNG_METADATA
 from .._parameters import error_vector
 from ._tolerances import worst_case_errors
 
@@ -136,7 +137,7 @@ class ErrorMap:
         ax2.set_title("Per workpiece axis")
         ax2.legend()
         fig.tight_layout()
-        fig.savefig(path, dpi=110)
+        fig.savefig(path, dpi=110, metadata=PNG_METADATA)
         plt.close(fig)
 
 

@@ -15,6 +15,8 @@ from ..exceptions import UrdfAccuracyError
 from ._tolerances import point_jacobians
 
 PERCENTILES = (50.0, 90.0, 95.0, 99.0, 99.9)
+#: Pose-samples of one check at most: two float arrays of this size are kept.
+MAX_POSE_SAMPLES = 50_000_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -142,10 +144,17 @@ def monte_carlo_check(
     """
     if distribution not in ("uniform", "normal"):
         raise UrdfAccuracyError(f"unknown distribution {distribution!r}; valid: uniform, normal")
-    if not k > 0 or samples < 1 or not target > 0:
+    if not k > 0:
+        raise UrdfAccuracyError(f"k (sigmas per tolerance) must be positive, got {k:g}")
+    if samples < 1:
+        raise UrdfAccuracyError(f"samples must be at least 1, got {samples}")
+    if not target > 0:
+        raise UrdfAccuracyError(f"the target must be positive, got {target * 1e6:g} um")
+    if samples * len(poses) > MAX_POSE_SAMPLES:
         raise UrdfAccuracyError(
-            "k, samples and target must be positive "
-            f"(got k={k}, samples={samples}, target={target})"
+            f"{len(poses)} poses x {samples} draws = {samples * len(poses):,} pose-samples; at "
+            f"most {MAX_POSE_SAMPLES:,} (their errors are kept in memory): give fewer poses or "
+            "draws"
         )
     t = np.asarray(tolerances, dtype=float)
     poses = [machine.positions(p) for p in poses]

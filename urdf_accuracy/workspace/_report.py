@@ -18,9 +18,11 @@ import numpy as np
 
 from .._analysis import analyze_errors
 from .._machine import Machine
+from .._outputs import HTML_MARK, check_output_folder
 from .._parameters import COMPONENTS
 from .._result_file import worst_case_vertex
 from .._screw import screw_from_twist
+from ..exceptions import UrdfAccuracyError
 from ._contributions import contribution_ranking
 from ._errormap import error_map
 from ._montecarlo import monte_carlo_check
@@ -73,17 +75,28 @@ def _front_png(result: Mapping[str, object]) -> str | None:
 
         fig, ax = plt.subplots(figsize=(7, 4.5))
         a, b = names[0], names[1]
-        xs = [f["objectives"][a] for f in front]
-        ys = [f["objectives"][b] for f in front]
+        scale = {"accuracy": 1e6}  # m -> um
+        xs = [f["objectives"][a] * scale.get(a, 1.0) for f in front]
+        ys = [f["objectives"][b] * scale.get(b, 1.0) for f in front]
         ax.plot(xs, ys, "o", label="NSGA-II front")
         reference = result.get("reference")
         if isinstance(reference, list) and reference and "objectives" in reference[0]:
-            ref = sorted((r["objectives"][a], r["objectives"][b]) for r in reference)
+            ref = sorted(
+                (r["objectives"][a] * scale.get(a, 1.0), r["objectives"][b] * scale.get(b, 1.0))
+                for r in reference
+            )
             ax.plot(*zip(*ref, strict=True), "-", color="0.4", label="exact reference")
         selected = (result.get("selected") or {}).get("objectives")
         if selected:
-            ax.plot(selected[a], selected[b], "*", ms=16, color="#e6194b", label="selected")
-        unit_of = {"accuracy": " (m)", "cost": "", "f1": " (paper units)"}
+            ax.plot(
+                selected[a] * scale.get(a, 1.0),
+                selected[b] * scale.get(b, 1.0),
+                "*",
+                ms=16,
+                color="#e6194b",
+                label="selected",
+            )
+        unit_of = {"accuracy": " (um)", "cost": " (relative)", "f1": " (mm, paper units)"}
         ax.set_xlabel(a + unit_of.get(a, ""))
         ax.set_ylabel(b + unit_of.get(b, ""))
         ax.set_title("Pareto front")
@@ -93,6 +106,15 @@ def _front_png(result: Mapping[str, object]) -> str | None:
         plt.close(fig)
 
     return _png(draw)
+
+
+def _objective_label(name: str) -> str:
+    labels = {"accuracy": "accuracy (um)", "f1": "f1 (mm, the paper's units)", "cost": "cost"}
+    return labels.get(name, name)
+
+
+def _objective_value(name: str, value: float) -> str:
+    return f"{value / UM:.4g}" if name == "accuracy" else f"{value:.6g}"
 
 
 def _fma_tree(machine: Machine) -> str:
@@ -149,8 +171,9 @@ def write_report(
         samples: Monte Carlo draws per pose.
         seed: Seed of the draws.
     """
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    out = check_output_folder(out_dir, "--out", "report.html")
+    if samples < 1:
+        raise UrdfAccuracyError(f"--samples must be at least 1, got {samples}")
     raw = json.loads(allocation.path.read_text(encoding="utf-8"))
     t = allocation.tolerances
     emap = error_map(machine, poses, tolerances=t)
@@ -211,8 +234,13 @@ def write_report(
     sections.append(
         "<h2>Mapped accuracy of each unit</h2>"
         f"<p>Selected design of {html.escape(str(allocation.path))} "
-        f"(formulation <b>{html.escape(allocation.formulation)}</b>): tolerances "
-        "|eps| &le; t, as the paper's Table 1; e is the translation along the axis of the "
+        f"(formulation <b>{html.escape(allocation.formulation)}</b>): "
+        + (
+            "tolerances |eps| &le; t"
+            if allocation.formulation == "tolerance"
+            else "the paper's error values, analysed as tolerances below"
+        )
+        + ", as the paper's Table 1; e is the translation along the axis of the "
         "unit's own error screw.</p>"
         + _table(
             [
@@ -234,7 +262,10 @@ def write_report(
         "<h2>Pareto front</h2>"
         + (front or "<p class=note>The result holds no front.</p>")
         + (
-            _table(["objective", "selected"], [[k, f"{v:.6g}"] for k, v in objectives.items()])
+            _table(
+                ["objective", "selected"],
+                [[_objective_label(k), _objective_value(k, v)] for k, v in objectives.items()],
+            )
             if objectives
             else ""
         )
@@ -259,8 +290,8 @@ def write_report(
             ],
         )
         + "<p>Worst pose: "
-        + html.escape(", ".join(f"{k} = {v:.4g}" for k, v in emap.worst_pose.items()))
-        + " (m, rad).</p>"
+        + html.escape(machine.format_positions(emap.worst_pose))
+        + ".</p>"
         + _png(emap.plot)
     )
     ranked = contributions.ranking()[:12]
@@ -320,8 +351,9 @@ def write_report(
         "vertex that is worst along the worst axis.</p>"
         + _png(lambda path: plot_error_screw(machine, analysis, path))
     )
+    out.mkdir(exist_ok=True)
     page = (
-        "<!DOCTYPE html><html><head><meta charset='utf-8'>"
+        f"<!DOCTYPE html><html><head><meta charset='utf-8'>{HTML_MARK}"
         f"<title>Accuracy report: {html.escape(machine.name)}</title><style>{_STYLE}</style>"
         f"</head><body><h1>Accuracy report: {html.escape(machine.name)}</h1>"
         + "".join(sections)
