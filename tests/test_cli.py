@@ -44,7 +44,7 @@ def test_screw_pose_and_pure_translation(capsys, tmp_path):
     errors.write_text('"X.dx" = "2um"\n')
     out = run_json(
         capsys,
-        ["screw", str(VMC), "--errors", str(errors), "--q", "X=100mm", "--q", "Z=0.2", "--json"],
+        ["screw", str(VMC), "--errors", str(errors), "--q", "X=100mm", "--q", "Z=200mm", "--json"],
     )
     assert out["positions"] == {"X": pytest.approx(0.1), "Y": 0.0, "Z": pytest.approx(0.2)}
     assert out["screw"]["pitch"] is None  # infinite pitch: null in JSON
@@ -74,6 +74,14 @@ def test_screw_text_has_units(capsys):
         (
             ["screw", str(PALLET), "--errors", str(PALLET_ERRORS), "--q", "A2=5kg"],
             "unknown unit 'kg'",
+        ),
+        (
+            ["screw", str(PALLET), "--errors", str(PALLET_ERRORS), "--q", "A3=30"],
+            "A3: '30' has no unit; write it with one",
+        ),
+        (
+            ["screw", str(PALLET), "--errors", str(PALLET_ERRORS), "--q", "A3=0", "--q", "A2=1"],
+            "A2: '1' has no unit",
         ),
     ],
 )

@@ -70,3 +70,18 @@ def test_errors_file_problems(vmc, tmp_path):
     listed.write_text("[1, 2]")
     with pytest.raises(ua.ErrorsFileError, match="must hold a table"):
         ua.load_errors(vmc, listed)
+
+
+def test_large_bare_number_in_a_file_warns(vmc, tmp_path):
+    path = tmp_path / "e.toml"
+    path.write_text('"X.dx" = 3\n"X.da" = 1e-6\n')
+    with pytest.warns(ua.LargeValueWarning, match=r"X\.dx = 3 is a bare number, taken as 3 m"):
+        eps = ua.load_errors(vmc, path)
+    assert eps[0] == 3.0  # still SI, as documented
+
+
+def test_empty_errors_file(vmc, tmp_path):
+    path = tmp_path / "e.json"
+    path.write_text("{}")
+    with pytest.raises(ua.ErrorsFileError, match="holds no parameter"):
+        ua.load_errors(vmc, path)

@@ -22,6 +22,7 @@ from __future__ import annotations
 import json
 import os
 import sys
+import warnings
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,7 +31,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 
 from ._units import parse_quantity
-from .exceptions import ErrorsFileError, ParameterNotFound, QuantityError
+from .exceptions import ErrorsFileError, LargeValueWarning, ParameterNotFound, QuantityError
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -43,6 +44,8 @@ if TYPE_CHECKING:
     from ._machine import Machine, MetaActionUnit
 
 COMPONENTS = ("dx", "dy", "dz", "da", "db", "dg")
+#: Bare numbers in a file above these (m, rad) draw a warning: a unit was likely forgotten.
+_LARGE = {"length": 1e-3, "angle": 1e-2}
 GROUPS = ("motion", "location", "polynomial", "assembly")
 
 
@@ -177,6 +180,10 @@ def error_vector(
     valid = [p.name for p in machine.parameters] + [
         p.iso_name for p in machine.parameters if p.iso_name
     ]
+    if source and not errors and not machine.tables:
+        raise ErrorsFileError(
+            source, 'holds no parameter; write e.g. "X.dx" = "3um" (JSON: {"X.dx": "3um"})'
+        )
     out = np.zeros(n)
     seen: dict[int, str] = {}
     for name, value in _flatten(errors):
@@ -192,6 +199,15 @@ def error_vector(
         seen[parameter.index] = name
         label = f"{source}: {name}" if source else name
         out[parameter.index] = sign * parse_quantity(value, parameter.kind, label)
+        if source and isinstance(value, (int, float)) and abs(value) > _LARGE[parameter.kind]:
+            unit = parameter.si_unit
+            warnings.warn(
+                f"{label} = {value:g} is a bare number, taken as {value:g} {unit}: large for an "
+                f'error; write it with a unit (e.g. "{value:g}{"um" if unit == "m" else "urad"}") '
+                "if that was meant",
+                LargeValueWarning,
+                stacklevel=2,
+            )
     return out
 
 

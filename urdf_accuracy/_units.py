@@ -83,8 +83,8 @@ def parse_quantity(value: object, kind: Kind, name: str | None = None) -> float:
         if not unit:
             raise QuantityError(
                 value,
-                f"{value!r} has no unit; write it with one ({_examples(kind)}) or give a bare "
-                f"number for {_SI[kind]}",
+                f"{value!r} has no unit; write it with one ({_examples(kind)}); only in a file "
+                f"is a bare number (not a string) taken as {_SI[kind]}",
                 name,
             )
         if unit not in units:

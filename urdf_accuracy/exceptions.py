@@ -32,6 +32,10 @@ class UrdfAccuracyWarning(UserWarning):
     """Base class of the warnings of urdf_accuracy."""
 
 
+class LargeValueWarning(UrdfAccuracyWarning):
+    """A bare number in a file that is large for an error in SI: a unit was likely forgotten."""
+
+
 class MeshNotFoundWarning(UrdfAccuracyWarning):
     """Mesh files of a URDF could not be found; the kinematics load regardless."""
 

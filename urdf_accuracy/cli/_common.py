@@ -122,7 +122,11 @@ def machine_from_args(args: argparse.Namespace) -> Machine:
 
 
 def pose_from_args(pairs: Sequence[str]) -> dict[str, object]:
-    """``["X=100mm", ...]`` -> ``{"X": "100mm"}``; bare numbers become floats (SI)."""
+    """``["X=100mm", ...]`` -> ``{"X": "100mm"}``.
+
+    A typed position needs its unit (``100mm``, ``30deg``): a bare ``1`` could mean 1 m, 1 mm
+    or 1 rad. Only a bare zero is taken as it is.
+    """
     out: dict[str, object] = {}
     for pair in pairs:
         name, sep, value = pair.partition("=")
@@ -130,9 +134,10 @@ def pose_from_args(pairs: Sequence[str]) -> dict[str, object]:
             raise QuantityError(pair, f"--q {pair!r}: write JOINT=VALUE, e.g. X=100mm or A3=30deg")
         value = value.strip()
         try:
-            out[name.strip()] = float(value)
+            number = float(value)
         except ValueError:
-            out[name.strip()] = value
+            number = None
+        out[name.strip()] = 0.0 if number == 0.0 else value
     return out
 
 
