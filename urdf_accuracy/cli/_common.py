@@ -162,4 +162,4 @@ def vector(values: np.ndarray | None, scale: float, digits: int = 4) -> str:
     """``(a, b, c)`` of values divided by scale."""
     if values is None:
         return "-"
-    return "(" + ", ".join(f"{v / scale:.{digits}g}" for v in values) + ")"
+    return "(" + ", ".join(f"{v / scale + 0.0:.{digits}g}" for v in values) + ")"  # no -0
