@@ -78,7 +78,8 @@ def test_tolerance_cli_writes_json_csv_and_plot(tmp_path, capsys):
     assert 0 < doc["hypervolume_ratio"] <= 1.01
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert main([*args, "--out", str(out_csv), "--quiet"]) == 0
-    rows = list(csv.reader(out_csv.open()))
+    mark, *rows = list(csv.reader(out_csv.open()))
+    assert mark == ["# written by urdf_accuracy"]
     assert rows[0][:4] == ["design", "selected", "cost [cost units]", "accuracy [m]"]
     assert "X.dx [m]" in rows[0] and "X.da [rad]" in rows[0]
     assert len(rows) - 1 == len(doc["front"])
@@ -174,9 +175,9 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
     assert main(["map", VMC, "--length-bounds", "5um"]) == 2
     assert "write LOW,HIGH" in capsys.readouterr().err
     assert main(["map", VMC, "--out", VMC]) == 2
-    assert "is one of the input files" in capsys.readouterr().err
+    assert "is one of the inputs; not replacing it" in capsys.readouterr().err
     assert main(["map", VMC, "--out", str(tmp_path / "x.txt")]) == 2
-    assert ".json or .csv" in capsys.readouterr().err
+    assert "--out must end in .json or .csv" in capsys.readouterr().err
     bad = tmp_path / "c.toml"
     bad.write_text("[cost]\nnope = 1\n")
     assert main(["map", VMC, "--config", str(bad), "--pop", "8", "--gen", "2"]) == 2
@@ -208,5 +209,5 @@ def test_cli_never_writes_over_a_measured_table(capsys):
     sidecar = str(ROBOTS / "table_table_5axis_measured.accuracy.toml")
     urdf = str(ROBOTS / "table_table_5axis.urdf")
     assert main(["map", urdf, "--sidecar", sidecar, "--out", str(table), "--quiet"]) == 2
-    assert "is one of the input files" in capsys.readouterr().err
+    assert "is one of the inputs; not replacing it" in capsys.readouterr().err
     assert table.read_bytes() == before

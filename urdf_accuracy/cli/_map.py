@@ -6,7 +6,9 @@ import argparse
 from pathlib import Path
 
 from .. import MappingResult, map_accuracy, read_mapping_config
+from .._outputs import check_output
 from ..exceptions import MappingConfigError
+from ..mapping import check_formulation_options
 from ._common import add_machine_arguments, machine_from_args, pose_from_args, print_json, table
 
 UM, URAD = 1e-6, 1e-6
@@ -62,7 +64,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--poses",
         metavar="N",
         type=int,
-        default=100,
         help="tolerance: random workspace poses besides the corners (default 100)",
     )
     parser.add_argument(
@@ -80,8 +81,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--f1",
         choices=("paper", "axial"),
-        default="paper",
-        help="paper: f1 as written ((t_x+t_y+t_z)/m_E) or eq. (12)'s d_E",
+        help="paper: f1 as written ((t_x+t_y+t_z)/m_E, the default) or eq. (12)'s d_E",
     )
     parser.add_argument(
         "--pop", metavar="N", type=int, help="population (default: paper 16, tolerance 300)"
@@ -121,29 +121,45 @@ def _pair(text: str | None, option: str) -> tuple[str, str] | None:
     return parts[0], parts[1]
 
 
-def _check_not_inputs(args: argparse.Namespace, inputs: list[Path]) -> None:
-    """Refuse an output file that is one of the inputs (URDF, config, sidecar, tables)."""
-    for option, name in (("--out", args.out), ("--plot", args.plot)):
-        if name and any(Path(name).resolve() == p.resolve() for p in inputs):
-            raise MappingConfigError(
-                option,
-                name,
-                "is one of the input files; give another file name (inputs are never overwritten)",
-            )
+#: The command line's names of map_accuracy's options of one formulation.
+_LABELS = {
+    "orientation_target": "--orientation-target",
+    "poses": "--poses",
+    "corners": "--no-corners",
+    "positions": "--q",
+    "f1": "--f1",
+}
+
+
+def _check_outputs(args: argparse.Namespace, inputs: list[Path]) -> None:
+    """Check --out and --plot before the run: ending, folder, not an input, not a user's file."""
+    if args.out:
+        check_output(args.out, (".json", ".csv"), "--out", inputs)
+    if args.plot:
+        check_output(args.plot, (".png", ".svg", ".pdf"), "--plot", inputs)
+    if args.out and args.plot and Path(args.out).resolve() == Path(args.plot).resolve():
+        raise MappingConfigError("--plot", args.plot, "is the --out file; give two files")
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
+    check_formulation_options(
+        args.formulation,
+        {
+            "orientation_target": args.orientation_target,
+            "poses": args.poses,
+            "corners": False if args.no_corners else None,
+            "positions": args.q or None,
+            "f1": args.f1,
+        },
+        _LABELS,
+    )
     inputs = [Path(args.urdf)]
     config: dict[str, object] = {}
     if args.config:
         config = read_mapping_config(args.config)
         inputs.append(Path(args.config))
-    _check_not_inputs(args, inputs)
-    if args.out and Path(args.out).suffix.lower() not in (".json", ".csv"):
-        raise MappingConfigError("--out", args.out, "give a file ending in .json or .csv")
-    if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg", ".pdf"):
-        raise MappingConfigError("--plot", args.plot, "give a file ending in .png, .svg or .pdf")
+    _check_outputs(args, inputs)
     bounds = dict(config.get("bounds") or {})  # type: ignore[arg-type]
     for kind, text in (("length", args.length_bounds), ("angle", args.angle_bounds)):
         pair = _pair(text, f"--{kind}-bounds")
@@ -154,7 +170,7 @@ def run(args: argparse.Namespace) -> int:
         inputs.append(Path(machine.sidecar))
     for files in machine.description.tables.values():
         inputs += [Path(f) for f in files]
-    _check_not_inputs(args, inputs)
+    _check_outputs(args, inputs)
     result = map_accuracy(
         machine,
         args.formulation,
@@ -163,7 +179,7 @@ def run(args: argparse.Namespace) -> int:
         bounds=bounds or None,
         cost=config.get("cost"),  # type: ignore[arg-type]
         poses=args.poses,
-        corners=not args.no_corners,
+        corners=False if args.no_corners else None,
         positions=pose_from_args(args.q) if args.q else None,
         f1=args.f1,
         pop=args.pop,

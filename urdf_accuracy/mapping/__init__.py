@@ -6,8 +6,15 @@ workspace), both solved with NSGA-II (pymoo) on vectorised objectives; the toler
 convex and also solved exactly (scipy) as a reference front.
 """
 
-from ._api import map_accuracy
+from ._api import check_formulation_options, map_accuracy
 from ._cost import read_mapping_config
 from ._result import MappingDesign, MappingResult, UnitAccuracy
 
-__all__ = ["MappingDesign", "MappingResult", "UnitAccuracy", "map_accuracy", "read_mapping_config"]
+__all__ = [
+    "MappingDesign",
+    "MappingResult",
+    "UnitAccuracy",
+    "check_formulation_options",
+    "map_accuracy",
+    "read_mapping_config",
+]

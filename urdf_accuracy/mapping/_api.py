@@ -37,6 +37,40 @@ TOLERANCE_COST = {"length": (1.0, 10e-6), "angle": (1.0, 20e-6)}
 #: NSGA-II population and generations per formulation (the paper's for the paper's).
 DEFAULT_POP = {"paper": 16, "tolerance": 300}
 DEFAULT_GEN = {"paper": 30, "tolerance": 100}
+#: Options that one formulation only takes: ``{option: formulation}``.
+FORMULATION_OF = {
+    "orientation_target": "tolerance",
+    "poses": "tolerance",
+    "corners": "tolerance",
+    "positions": "paper",
+    "f1": "paper",
+}
+DEFAULT_POSES = 100
+
+
+def check_formulation_options(
+    formulation: str, given: Mapping[str, object], labels: Mapping[str, str] | None = None
+) -> None:
+    """Refuse an option the formulation does not use (it would be silently ignored).
+
+    Args:
+        formulation: ``"paper"`` or ``"tolerance"``.
+        given: ``{option: value}``; None means not given.
+        labels: ``{option: name in messages}`` (the command line's option names).
+
+    Raises:
+        MappingConfigError: An option given that only the other formulation takes.
+    """
+    for option, value in given.items():
+        owner = FORMULATION_OF[option]
+        if value is not None and owner != formulation:
+            label = (labels or {}).get(option, option)
+            raise MappingConfigError(
+                label,
+                value,
+                f"is an option of the {owner} formulation only; the {formulation} "
+                f"formulation does not use it (drop it, or choose the {owner} formulation)",
+            )
 
 
 def map_accuracy(
@@ -47,10 +81,10 @@ def map_accuracy(
     orientation_target: float | str | None = None,
     bounds: Mapping[str, Sequence[object]] | None = None,
     cost: Mapping[str, object] | None = None,
-    poses: int | Sequence[Mapping[str, object]] = 100,
-    corners: bool = True,
+    poses: int | Sequence[Mapping[str, object]] | None = None,
+    corners: bool | None = None,
     positions: Mapping[str, object] | None = None,
-    f1: str = "paper",
+    f1: str | None = None,
     pop: int | None = None,
     gen: int | None = None,
     seed: int = 0,
@@ -85,11 +119,12 @@ def map_accuracy(
             (lengths), 20 urad (angles). Paper: ``{"a": 1.2, "b":
             "1.6mm"}``.
         poses: Tolerance: the number of random poses (drawn with ``seed``) besides the corners
-            of the joint limits, or the poses themselves ``[{joint: value}]``.
-        corners: Tolerance: include the corners of the joint limits.
+            of the joint limits (default 100), or the poses themselves ``[{joint: value}]``.
+        corners: Tolerance: include the corners of the joint limits (default True).
         positions: Paper: the pose (default home).
-        f1: Paper: ``"paper"`` for ``(t_x + t_y + t_z) / m_E`` or ``"axial"`` for eq. (12)'s
-            d_E of the first-order twist.
+        f1: Paper: ``"paper"`` (the default) for ``(t_x + t_y + t_z) / m_E`` or ``"axial"``
+            for eq. (12)'s d_E of the first-order twist.
+        (An option of the other formulation than the one chosen is an error, not ignored.)
         pop: NSGA-II population (paper: 16; tolerance: 300).
         gen: NSGA-II generations (paper: 30; tolerance: 100).
         seed: Random seed (of NSGA-II and of the poses).
@@ -109,8 +144,9 @@ def map_accuracy(
         the hypervolume ratio.
 
     Raises:
-        MappingConfigError: An unknown formulation or option, a non-positive a or b, a lower
-            bound above the upper, a non-positive target or population.
+        MappingConfigError: An unknown formulation or option, an option of the other
+            formulation, a non-positive a or b, a lower bound above the upper, a non-positive
+            target or population.
         ParameterNotFound: An unknown parameter or unit name in the cost configuration.
         InfeasibleTarget: No design within the bounds meets the target (the message gives the
             best accuracy reachable at the tightest bounds).
@@ -122,6 +158,21 @@ def map_accuracy(
         raise MappingConfigError(
             "formulation", formulation, f"valid formulations: {', '.join(FORMULATIONS)}"
         )
+    check_formulation_options(
+        formulation,
+        {
+            "orientation_target": orientation_target,
+            "poses": poses,
+            "corners": corners,
+            "positions": positions or None,
+            "f1": f1,
+        },
+    )
+    if f1 is None:
+        f1 = "paper"
+    if poses is None:
+        poses = DEFAULT_POSES
+    corners = True if corners is None else bool(corners)
     if select not in SELECTIONS:
         raise MappingConfigError("select", select, f"valid choices: {', '.join(SELECTIONS)}")
     if sampling not in ("feasible", "random"):
@@ -161,10 +212,6 @@ def map_accuracy(
         problem = _paper(machine, target, bounds, cost, positions, f1, source)
         pose_list = None
     else:
-        if positions:
-            raise MappingConfigError(
-                "positions", positions, "the tolerance formulation takes poses, not one position"
-            )
         problem, pose_list = _tolerance(
             machine, target, orientation_target, bounds, cost, poses, corners, seed, source
         )
@@ -292,7 +339,7 @@ def sidecar_costs(machine: Machine) -> dict[str, tuple[float, float, float]]:
 
 def _length(value: object, name: str, source: str | None) -> float:
     try:
-        number = parse_quantity(value, "length", name)
+        number = parse_quantity(value, "length")
     except QuantityError as exc:
         raise MappingConfigError(name, value, str(exc), source) from None
     if number <= 0:
@@ -342,7 +389,7 @@ def _tolerance(machine, target, orientation_target, bounds, cost, poses, corners
     orientation = None
     if orientation_target is not None:
         try:
-            orientation = parse_quantity(orientation_target, "angle", "orientation target")
+            orientation = parse_quantity(orientation_target, "angle")
         except QuantityError as exc:
             raise MappingConfigError(
                 "orientation target", orientation_target, str(exc), source

@@ -6,7 +6,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..exceptions import MappingConfigError
+from .._outputs import GENERATOR, PNG_METADATA, check_output
 
 if TYPE_CHECKING:
     from ._result import MappingResult
@@ -22,13 +22,14 @@ def plot_front(result: MappingResult, path: str | os.PathLike) -> Path:
     The exact reference front is drawn as a line, the selected design and the paper's design
     as markers.
 
+    A file urdf_accuracy wrote may be replaced (PNG files carry its mark); any other is not.
+
     Raises:
-        MappingConfigError: The file does not end in .png, .svg or .pdf.
+        OutputFileError: The file does not end in .png, .svg or .pdf, its folder does not
+            exist, or it exists and urdf_accuracy did not write it.
         ImportError: matplotlib is not installed (with how to install it).
     """
-    path = Path(path)
-    if path.suffix.lower() not in _FORMATS:
-        raise MappingConfigError("plot file", str(path), "give a file ending in .png, .svg or .pdf")
+    path = check_output(path, _FORMATS, "plot file")
     try:
         import matplotlib
 
@@ -90,6 +91,8 @@ def plot_front(result: MappingResult, path: str | os.PathLike) -> Path:
     axes.grid(True, alpha=0.3)
     axes.legend(fontsize=8)
     figure.tight_layout()
-    figure.savefig(path)
+    # PNG: the mark check_output reads; SVG and PDF: their Creator field.
+    marked = PNG_METADATA if path.suffix.lower() == ".png" else {"Creator": GENERATOR}
+    figure.savefig(path, metadata=marked)
     plt.close(figure)
     return path

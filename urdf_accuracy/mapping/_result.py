@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from .._json import json_ready
-from ..exceptions import MappingConfigError
+from .._outputs import CSV_MARK, GENERATOR, check_output
 
 
 @dataclass(frozen=True)
@@ -152,8 +152,12 @@ class MappingResult:
         return self.design(self.selected_index)
 
     def to_dict(self) -> dict[str, object]:
-        """The JSON document of the result (see ``docs/mapping.md`` for the schema)."""
+        """The JSON document of the result (see ``docs/mapping.md`` for the schema).
+
+        Its ``"generator": "urdf_accuracy"`` marks the file as ours: a re-run may replace it.
+        """
         out: dict[str, object] = {
+            "generator": GENERATOR,
             "formulation": self.formulation,
             "settings": self.settings,
             "objective_units": self.objective_units,
@@ -190,8 +194,12 @@ class MappingResult:
         return json.dumps(self.to_dict(), indent=2, allow_nan=False)
 
     def to_csv(self) -> str:
-        """The CSV text of the front: one row per design, ``name [unit]`` headers."""
+        """The CSV text of the front: the mark line, then one row per design.
+
+        The headers are ``name [unit]``; the first line is ``CSV_MARK``.
+        """
         buffer = io.StringIO()
+        buffer.write(CSV_MARK + "\n")
         writer = csv.writer(buffer, lineterminator="\n")
         headers = (
             ["design", "selected"]
@@ -212,15 +220,14 @@ class MappingResult:
     def write(self, path: str | os.PathLike) -> Path:
         """Write the JSON (``.json``) or the CSV of the front (``.csv``) to a file.
 
+        A file urdf_accuracy wrote may be replaced; any other is not.
+
         Raises:
-            MappingConfigError: The file ends in neither.
+            OutputFileError: The file ends in neither, its folder does not exist, or it
+                exists and urdf_accuracy did not write it.
         """
-        path = Path(path)
+        path = check_output(path, (".json", ".csv"), "output file")
         suffix = path.suffix.lower()
-        if suffix not in (".json", ".csv"):
-            raise MappingConfigError(
-                "output file", str(path), "give a file ending in .json or .csv"
-            )
         text = self.to_json() + "\n" if suffix == ".json" else self.to_csv()
         path.write_text(text, encoding="utf-8")
         return path
