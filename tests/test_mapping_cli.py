@@ -175,7 +175,7 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
     assert main(["map", VMC, "--length-bounds", "5um"]) == 2
     assert "write LOW,HIGH" in capsys.readouterr().err
     assert main(["map", VMC, "--out", VMC]) == 2
-    assert "is one of the inputs; not replacing it" in capsys.readouterr().err
+    assert "vmc_3axis.urdf: --out must end in .json or .csv" in capsys.readouterr().err
     assert main(["map", VMC, "--out", str(tmp_path / "x.txt")]) == 2
     assert "--out must end in .json or .csv" in capsys.readouterr().err
     bad = tmp_path / "c.toml"

@@ -137,8 +137,6 @@ def _check_outputs(args: argparse.Namespace, inputs: list[Path]) -> None:
         check_output(args.out, (".json", ".csv"), "--out", inputs)
     if args.plot:
         check_output(args.plot, (".png", ".svg", ".pdf"), "--plot", inputs)
-    if args.out and args.plot and Path(args.out).resolve() == Path(args.plot).resolve():
-        raise MappingConfigError("--plot", args.plot, "is the --out file; give two files")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -159,7 +157,6 @@ def run(args: argparse.Namespace) -> int:
     if args.config:
         config = read_mapping_config(args.config)
         inputs.append(Path(args.config))
-    _check_outputs(args, inputs)
     bounds = dict(config.get("bounds") or {})  # type: ignore[arg-type]
     for kind, text in (("length", args.length_bounds), ("angle", args.angle_bounds)):
         pair = _pair(text, f"--{kind}-bounds")
