@@ -7,7 +7,7 @@ import sys
 
 from .. import errors_from_result, read_errors_file, show
 from .._parameters import error_vector
-from ..exceptions import QuantityError
+from ..exceptions import QuantityError, ViewServerError
 from ._common import add_machine_arguments, add_pose_argument, machine_from_args, pose_from_args
 
 
@@ -53,7 +53,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--port",
         metavar="N",
         type=int,
-        help="port of the server on 127.0.0.1 (default: the first free from 7000)",
+        help="port of the server on 127.0.0.1, 0 .. 65535 (0: any free port; default: the "
+        "first free from 7000)",
     )
     parser.add_argument(
         "--no-unit-screws", action="store_true", help="do not draw each unit's own error screw"
@@ -65,6 +66,10 @@ def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
     if args.scale is not None and not args.scale > 0:
         raise QuantityError(args.scale, f"--scale {args.scale:g}: give a positive factor", "scale")
+    if args.port is not None and not 0 <= args.port <= 65535:
+        raise ViewServerError(
+            args.port, "--port must be a whole number 0 .. 65535 (0: any free port)"
+        )
     machine = machine_from_args(args)
     pose = pose_from_args(args.q)
     errors = None

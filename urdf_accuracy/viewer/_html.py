@@ -91,10 +91,16 @@ def page(
 
 
 def is_generated(path: Path) -> bool:
-    """Whether a file is a page written by this viewer (and may be replaced)."""
+    """Whether a file is a page urdf_accuracy wrote (and may be replaced).
+
+    A page of this viewer, or any page marked with :data:`urdf_accuracy._outputs.HTML_MARK`
+    (the rule every command follows).
+    """
+    from .._outputs import HTML_MARK
+
     try:
         with open(path, encoding="utf-8", errors="replace") as f:
             head = f.read(400)
     except OSError:
         return False
-    return GENERATOR in head
+    return GENERATOR in head or HTML_MARK in head

@@ -20,6 +20,22 @@ from ._window import RecordingWindow
 HOST = "127.0.0.1"
 DEFAULT_PORT = 7000
 PORT_ATTEMPTS = 100
+MAX_PORT = 65535
+
+
+def check_port(port: object, option: str = "port") -> None:
+    """Refuse a port that is not a whole number 0 .. 65535 (0: any free port).
+
+    Raises:
+        ViewServerError: The port is out of range or not a whole number.
+    """
+    if port is None:
+        return
+    if isinstance(port, bool) or not isinstance(port, int) or not 0 <= port <= MAX_PORT:
+        raise ViewServerError(
+            port,  # type: ignore[arg-type]
+            f"{option} must be a whole number 0 .. {MAX_PORT} (0: any free port), got {port!r}",
+        )
 
 
 class ViewServer:
@@ -54,10 +70,12 @@ class ViewServer:
             The URL.
 
         Raises:
-            ViewServerError: The port is taken, or no port is free.
+            ViewServerError: The port is out of range or taken, or no port is free.
         """
         import tornado.httpserver
         import tornado.netutil
+
+        check_port(port)
 
         if port is not None:
             candidates: list[int] | range = [port]

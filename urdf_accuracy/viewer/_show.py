@@ -120,15 +120,7 @@ class View:
             ViewOutputError: The file exists and is not a page this viewer wrote, or its
                 folder does not exist.
         """
-        path = Path(path)
-        if path.exists() and not is_generated(path):
-            raise ViewOutputError(
-                str(path),
-                "exists and is not a page written by urdf-accuracy view; "
-                "not replacing it: choose another file name",
-            )
-        if not path.parent.is_dir():
-            raise ViewOutputError(str(path), f"folder {path.parent} does not exist")
+        path = check_html_path(path)
         path.write_text(self.html(), encoding="utf-8")
         self.html_path = path
         return path
@@ -162,6 +154,27 @@ class View:
             self._server.stop()
             self._server = None
             self.url = None
+
+
+def check_html_path(path: str | os.PathLike) -> Path:
+    """Check where the static page goes, before anything is drawn.
+
+    Raises:
+        ViewOutputError: The file exists and is not a page urdf_accuracy wrote, it is a
+            folder, or its folder does not exist.
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise ViewOutputError(str(path), "is a folder; give a file name ending in .html")
+    if path.exists() and not is_generated(path):
+        raise ViewOutputError(
+            str(path),
+            "exists and is not a page written by urdf-accuracy view; "
+            "not replacing it: choose another file name",
+        )
+    if not path.parent.is_dir():
+        raise ViewOutputError(str(path), f"folder {path.parent} does not exist")
+    return path
 
 
 def _check_scale(scale: float) -> None:
@@ -210,7 +223,8 @@ def show(
         serve: Serve the live view on 127.0.0.1; default: when neither ``vis`` nor ``html``
             is given.
         open_browser: Open the live view in a browser.
-        port: The live server's port (default: the first free from 7000).
+        port: The live server's port, 0 .. 65535 (0: any free one; default: the first
+            free from 7000).
         unit_screws: Draw each unit's own error screw.
 
     Returns:
@@ -218,12 +232,19 @@ def show(
 
     Raises:
         QuantityError: A non-positive or non-finite scale.
-        ViewOutputError: ``html`` would replace a file this viewer did not write.
+        ViewOutputError: ``html`` would replace a file urdf_accuracy did not write, or its
+            folder does not exist (checked before the scene is drawn).
+        ViewServerError: A port out of 0 .. 65535, or taken.
         ImportError: meshcat is not installed.
     """
+    from ._server import check_port
+
     meshcat = _meshcat()
     if scale is not None:
         _check_scale(scale)
+    check_port(port)
+    if html is not None:
+        check_html_path(html)
     eps = error_vector(machine, errors)
     analysis = analyze_errors(machine, eps, q) if np.any(eps) else None
     window = None
