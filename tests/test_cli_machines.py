@@ -160,3 +160,41 @@ def test_table_out_of_range_on_the_command_line(capsys, tmp_path):
         == 2
     )
     assert "is outside the measured range -100 .. 100 mm" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("command", ["map", "view"])
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (
+            ["--polynomial", "X.EYQ=2"],
+            "--polynomial: 'EYQ' is not an error motion of unit 'X'; valid: dx, EXX,",
+        ),
+        (["--polynomial", "Q.EYX=2"], "--polynomial: 'Q' is not a movable joint (a unit)"),
+        (["--axis", "X=A"], "--axis: axis letter 'A' for the linear joint 'X': valid letters"),
+        (["--axis", "Q=A"], "--axis: 'Q' is not a movable joint of"),
+        (["--table", "Q=x.csv"], "--table: 'Q' is not a movable joint (a unit)"),
+    ],
+)
+def test_description_options_are_named_as_typed(capsys, command, args, message):
+    assert main([command, str(urdf("hmc_4axis")), "--no-sidecar", *args]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith(f"urdf-accuracy: error: {message}"), err
+    assert "load_machine(" not in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"motions": {"X": {"EYQ": 2}}}, r"^load_machine\(motions=\.\.\.\) \[motions\.X\.EYQ\]"),
+        ({"axis_letters": {"X": "A"}}, r"^load_machine\(axis_letters=\.\.\.\) \[axes\.X\]: axis"),
+    ],
+)
+def test_api_calls_keep_the_keyword_in_messages(kwargs, match):
+    with pytest.raises(ua.MachineOptionError, match=match) as info:
+        ua.load_machine(urdf("hmc_4axis"), sidecar=False, **kwargs)
+    from urdf_accuracy._description import CLI_OPTIONS, relabelled
+
+    renamed = relabelled(info.value, CLI_OPTIONS)
+    assert renamed.key == info.value.key and renamed.reason == info.value.reason
+    assert str(renamed).startswith(("--polynomial: ", "--axis: "))

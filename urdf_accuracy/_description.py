@@ -18,6 +18,40 @@ from ._sidecar import LINEAR_LETTERS, MAX_DEGREE, ROTARY_LETTERS, Function, Side
 from ._urdf import MOVABLE_TYPES, UrdfTree
 from .exceptions import MachineOptionError, SidecarError
 
+#: The command line's options for load_machine's keyword options, for messages.
+CLI_OPTIONS = {
+    "axis_letters": "--axis",
+    "location_errors": "--location-errors",
+    "assembly_errors": "--assembly-errors",
+    "motions": "--polynomial",
+    "tables": "--table",
+}
+
+
+def _api_label(name: str) -> str:
+    """How a message names a keyword option of load_machine."""
+    return f"load_machine({name}=...)"
+
+
+def relabelled(error: MachineOptionError, labels: Mapping[str, str]) -> MachineOptionError:
+    """The error with a keyword option named as the caller knows it (e.g. ``--polynomial``).
+
+    Args:
+        error: An error of :func:`describe` (or of the machine's checks of the description).
+        labels: ``{keyword option of load_machine: name}``, e.g. :data:`CLI_OPTIONS`.
+
+    Returns:
+        The error (same class, reason and ``key`` attribute) whose message names the option
+        by its label and leaves out the sidecar-style key, or the error itself where it came
+        from the sidecar or names no keyword option.
+    """
+    for name, label in labels.items():
+        if error.path == _api_label(name):
+            renamed = type(error)(label, error.reason)
+            renamed.key = error.key
+            return renamed
+    return error
+
 
 def _option_error(
     side: str | None, source: str, reason: str, key: str | None = None
@@ -102,14 +136,14 @@ def describe(
 
     def pick(option: object, from_sidecar: object, name: str) -> tuple[object, str]:
         if option is not None:
-            return option, f"load_machine({name}=...)"
-        return from_sidecar, side or f"load_machine({name}=...)"
+            return option, _api_label(name)
+        return from_sidecar, side or _api_label(name)
 
     letters: dict[str, str] = {}
     letter_source: dict[str, str] = {}
     for given, source in (
         (sidecar.axes if sidecar else {}, side),
-        (axis_letters or {}, "load_machine(axis_letters=...)"),
+        (axis_letters or {}, _api_label("axis_letters")),
     ):
         for joint, letter in given.items():
             if joint not in movable:
@@ -160,10 +194,10 @@ def describe(
     )
 
     polynomials: dict[str, dict[str, int]] = {}
-    sources["motions"] = side or "load_machine(motions=...)"
+    sources["motions"] = side or _api_label("motions")
     for given, source in (
         (sidecar.polynomials if sidecar else {}, side),
-        (motions or {}, "load_machine(motions=...)"),
+        (motions or {}, _api_label("motions")),
     ):
         for joint, degrees in given.items():
             if joint not in movable:
@@ -189,7 +223,7 @@ def describe(
             if source != side:
                 sources["motions"] = source
     table_files: dict[str, tuple[Path, ...]] = {}
-    sources["tables"] = side or "load_machine(tables=...)"
+    sources["tables"] = side or _api_label("tables")
     for given, source in (
         (sidecar.tables if sidecar else {}, side),
         (
@@ -197,7 +231,7 @@ def describe(
                 k: tuple(Path(f) for f in v) if isinstance(v, (list, tuple)) else (Path(v),)
                 for k, v in (tables or {}).items()
             },
-            "load_machine(tables=...)",
+            _api_label("tables"),
         ),
     ):
         for joint, path in given.items():
