@@ -150,3 +150,41 @@ def test_a_bad_target_is_named_once(no_run, capsys, option, prefix):
     assert main(["map", VMC, "--quiet", option, "nan"]) == 2
     err = capsys.readouterr().err.strip()
     assert err == f"urdf-accuracy: error: {prefix}: 'nan' is not a finite value"
+
+
+@pytest.mark.parametrize(
+    ("value", "text"),
+    [
+        (4.88e-06, "0.000004880"),
+        (4.0123e-05, "0.00004012"),
+        (13.09873, "13.10"),
+        (4.79088, "4.791"),
+        (12345.6, "12350"),
+        (0.0, "0"),
+        (-0.0, "0"),
+        (-1.23456e-5, "-0.00001235"),
+        (float("nan"), "nan"),
+    ],
+)
+def test_table_figures_have_four_significant_digits(value, text):
+    from urdf_accuracy.cli._map import figure
+
+    assert figure(value) == text
+
+
+def test_paper_tables_in_um_and_urad_without_exponents(capsys):
+    assert main(["map", PALLET, "--formulation", "paper", "--quiet", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert main(["map", PALLET, "--formulation", "paper", "--quiet"]) == 0
+    out = capsys.readouterr().out
+    table = out.split("Accuracy of every unit")[1]
+    assert "e-0" not in out and "-0 " not in out and not re.search(r"-0(\s|$)", out)
+    rows = {line.split()[0]: line.split()[2:] for line in table.splitlines()[3:10]}
+    # The same seed gives the same design: the text is the JSON's mm and rad in um and urad.
+    units = doc["selected"]["units"]
+    for component, factor in (("dx", 1e3), ("da", 1e6), ("dg", 1e6)):
+        shown = [float(v) for v in rows[component]]
+        expected = [u["components"][component] * factor for u in units]
+        assert shown == pytest.approx(expected, rel=1e-3)
+        # four significant figures each
+        assert all(len(v.replace(".", "").lstrip("0")) == 4 for v in rows[component])

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 from .. import Machine, MappingResult, map_accuracy, read_mapping_config
@@ -13,6 +14,8 @@ from ..mapping import check_formulation_options
 from ._common import add_machine_arguments, machine_from_args, pose_from_args, print_json, table
 
 UM, URAD = 1e-6, 1e-6
+#: Factor from a result's component unit to the unit of the text tables (um, urad).
+_TABLE_UNITS = {"m": (1e6, "um"), "mm": (1e3, "um"), "rad": (1e6, "urad")}
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -229,15 +232,15 @@ def report(result: MappingResult) -> str:
     sel = result.selected
     if paper:
         lines.append(
-            f"Target: m_E <= {s['target']:g} (the paper's dE in mm against m_E in rad); "
+            f"Target: m_E <= {figure(s['target'])} (the paper's dE in mm against m_E in rad); "
             f"f1 = {'(t_x + t_y + t_z) / m_E' if s['f1'] == 'paper' else 'd_E, eq. (12)'}"
         )
         rows = [
             [
                 "selected (" + result.selection + ")",
-                f"{sel.objectives['f1']:.5f}",
-                f"{sel.objectives['cost']:.5f}",
-                f"{sel.measures['m_E']:.5f}",
+                figure(sel.objectives["f1"]),
+                figure(sel.objectives["cost"]),
+                figure(sel.measures["m_E"]),
             ]
         ]
         if result.paper_design is not None:
@@ -245,9 +248,9 @@ def report(result: MappingResult) -> str:
             rows.append(
                 [
                     "the paper's design (Table 1)",
-                    f"{p.objectives['f1']:.5f}",
-                    f"{p.objectives['cost']:.5f}",
-                    f"{p.measures['m_E']:.5f}",
+                    figure(p.objectives["f1"]),
+                    figure(p.objectives["cost"]),
+                    figure(p.measures["m_E"]),
                 ]
             )
             dominating = [
@@ -270,38 +273,56 @@ def report(result: MappingResult) -> str:
         target = s["target"]
         orientation = s["orientation_target"]
         lines.append(
-            f"Target: worst-case tool position error <= {target / UM:.4g} um over "
+            f"Target: worst-case tool position error <= {figure(target / UM)} um over "
             f"{s['n_poses']} poses"
-            + (f", orientation <= {orientation / URAD:.4g} urad" if orientation is not None else "")
+            + (
+                f", orientation <= {figure(orientation / URAD)} urad"
+                if orientation is not None
+                else ""
+            )
         )
         exact = result.reference_cost(sel.objectives["accuracy"])
         rows = [
             [
                 f"selected ({result.selection})",
-                f"{sel.objectives['cost']:.5f}",
-                f"{sel.objectives['accuracy'] / UM:.4f}",
-                f"{sel.measures['orientation'] / URAD:.4f}",
+                figure(sel.objectives["cost"]),
+                figure(sel.objectives["accuracy"] / UM),
+                figure(sel.measures["orientation"] / URAD),
             ]
         ]
         lines += [
             "",
             table(["design", "cost", "accuracy (um)", "orientation (urad)"], rows),
-            f"Exact optimum at that accuracy (scipy): cost {exact:.5f}. Hypervolume of the "
+            f"Exact optimum at that accuracy (scipy): cost {figure(exact)}. Hypervolume of the "
             f"NSGA-II front / exact front: {result.hypervolume_ratio:.4f}",
         ]
     lines += ["", "Accuracy of every unit (the selected design):", unit_table(result)]
     return "\n".join(lines)
 
 
-def _number(value: float, digits: str) -> str:
-    """The paper's five decimals (as its Table 1), or three significant digits when smaller."""
-    if digits != "paper":
-        return format(value, digits)
-    return f"{value:.5f}" if value == 0 or abs(value) >= 1e-5 else f"{value:.2e}"
+def figure(value: float, digits: int = 4) -> str:
+    """A number with ``digits`` significant figures, never in exponent form and never "-0".
+
+    ``4.88e-06`` -> ``"0.000004880"``, ``13.09873`` -> ``"13.10"``, ``0`` -> ``"0"``.
+    """
+    value = float(value)
+    if not math.isfinite(value):
+        return str(value)
+    if value == 0:
+        return "0"
+    exponent = int(f"{value:.{digits - 1}e}".split("e")[1])  # after rounding
+    decimals = digits - 1 - exponent
+    if decimals <= 0:
+        return f"{round(value, decimals):.0f}"
+    return f"{value:.{decimals}f}"
 
 
 def unit_table(result: MappingResult) -> str:
-    """Components as rows, units as columns, like the paper's Table 1."""
+    """Components as rows, units as columns, like the paper's Table 1.
+
+    Lengths in um and angles in urad (the paper formulation's mm and rad converted), each
+    with four significant figures.
+    """
     units = result.selected.units
     paper = result.formulation == "paper"
     components: list[str] = []
@@ -310,22 +331,20 @@ def unit_table(result: MappingResult) -> str:
     rows = []
     for c in components:
         unit_of = next(u.component_units[c] for u in units if c in u.components)
-        if paper:
-            label, scale, digits = f"{c} ({unit_of})", 1.0, "paper"
-        else:
-            label = f"{c} ({'um' if unit_of == 'm' else 'urad'})"
-            scale, digits = 1e-6, ".4g"
+        factor, shown = _TABLE_UNITS[unit_of]
         rows.append(
-            [label]
-            + [
-                _number(u.components[c] / scale, digits) if c in u.components else "-"
-                for u in units
-            ]
+            [f"{c} ({shown})"]
+            + [figure(u.components[c] * factor) if c in u.components else "-" for u in units]
         )
+    factor, shown = _TABLE_UNITS[units[0].value_unit] if units else (1.0, "")
+    rows.append(
+        [f"{'e' if paper else 'share'} ({shown})"] + [figure(u.value * factor) for u in units]
+    )
     if paper:
-        rows.append(["e (mm)"] + [f"{u.value:.5f}" for u in units])
-        note = "e: translation along the unit's own error-screw axis (eq. 12)"
+        note = (
+            "e: translation along the unit's own error-screw axis (eq. 12); the result file "
+            "keeps the paper's mm and rad"
+        )
     else:
-        rows.append(["share (um)"] + [f"{u.value / UM:.4g}" for u in units])
         note = "share: the unit's own worst-case part of the tool position error"
     return table(["component"] + [u.name for u in units], rows) + "\n" + note

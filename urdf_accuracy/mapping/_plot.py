@@ -83,7 +83,8 @@ def plot_front(result: MappingResult, path: str | os.PathLike) -> Path:
             label="the paper's design",
         )
     axes.set_xlabel(x_label)
-    axes.set_ylabel("cost")
+    axes.set_ylabel("cost (cost units)")
+    axes.ticklabel_format(useOffset=False)  # ticks as values, no "+4.78" offset
     title = f"Accuracy mapping, {result.formulation} formulation"
     if result.hypervolume_ratio is not None:
         title += f" (HV ratio {result.hypervolume_ratio:.4f})"
