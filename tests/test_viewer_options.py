@@ -60,3 +60,27 @@ def test_pages_marked_by_any_command_may_be_replaced(tmp_path, vmc):
     assert view.html_path == other and "MeshCat.Viewer" in other.read_text()
     # The viewer's own page is accepted by the common rule too.
     assert check_output(other, (".html",), "--html") == other
+
+
+def test_the_vmc_screenshot_caption_states_the_computed_axis():
+    import re
+
+    import numpy as np
+    from conftest import REPO
+
+    caption = (
+        (REPO / "docs" / "viewer.md")
+        .read_text(encoding="utf-8")
+        .split("![3-axis machining centre]")[1]
+    )
+    caption = caption.split("\n\n")[1]
+    machine = ua.load_machine(VMC)
+    errors = ua.load_errors(machine, REPO / "robots" / "vmc_3axis_errors.toml")
+    pose = dict(re.findall(r"([XYZ]) = (-?\d+) mm", caption))
+    assert pose == {"X": "150", "Y": "-80", "Z": "200"}
+    screw = ua.analyze_errors(machine, errors, {k: f"{v}mm" for k, v in pose.items()}).screw
+    direction = [float(v) for v in re.search(r"direction \(([^)]*)\)", caption)[1].split(",")]
+    assert direction == pytest.approx(screw.direction, abs=0.005)
+    tilt = np.degrees(np.arccos(abs(screw.direction[2])))
+    assert f"{tilt:.0f}° from vertical" in caption
+    assert f"passes {np.linalg.norm(screw.point):.2f} m from the workpiece origin" in caption
