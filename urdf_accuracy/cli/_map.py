@@ -3,13 +3,19 @@
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
-from .. import MappingResult, map_accuracy, read_mapping_config
-from ..exceptions import MappingConfigError
+from .. import Machine, MappingResult, map_accuracy, read_mapping_config
+from .._description import CLI_OPTIONS, relabelled
+from .._outputs import check_output
+from ..exceptions import MachineOptionError, MappingConfigError
+from ..mapping import check_formulation_options
 from ._common import add_machine_arguments, machine_from_args, pose_from_args, print_json, table
 
 UM, URAD = 1e-6, 1e-6
+#: Factor from a result's component unit to the unit of the text tables (um, urad).
+_TABLE_UNITS = {"m": (1e6, "um"), "mm": (1e3, "um"), "rad": (1e6, "urad")}
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -62,7 +68,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "--poses",
         metavar="N",
         type=int,
-        default=100,
         help="tolerance: random workspace poses besides the corners (default 100)",
     )
     parser.add_argument(
@@ -80,8 +85,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument(
         "--f1",
         choices=("paper", "axial"),
-        default="paper",
-        help="paper: f1 as written ((t_x+t_y+t_z)/m_E) or eq. (12)'s d_E",
+        help="paper: f1 as written ((t_x+t_y+t_z)/m_E, the default) or eq. (12)'s d_E",
     )
     parser.add_argument(
         "--pop", metavar="N", type=int, help="population (default: paper 16, tolerance 300)"
@@ -121,40 +125,65 @@ def _pair(text: str | None, option: str) -> tuple[str, str] | None:
     return parts[0], parts[1]
 
 
-def _check_not_inputs(args: argparse.Namespace, inputs: list[Path]) -> None:
-    """Refuse an output file that is one of the inputs (URDF, config, sidecar, tables)."""
-    for option, name in (("--out", args.out), ("--plot", args.plot)):
-        if name and any(Path(name).resolve() == p.resolve() for p in inputs):
-            raise MappingConfigError(
-                option,
-                name,
-                "is one of the input files; give another file name (inputs are never overwritten)",
-            )
+#: The command line's names of map_accuracy's options of one formulation.
+_LABELS = {
+    "orientation_target": "--orientation-target",
+    "poses": "--poses",
+    "corners": "--no-corners",
+    "positions": "--q",
+    "f1": "--f1",
+}
+
+
+def _check_outputs(args: argparse.Namespace, inputs: list[Path]) -> None:
+    """Check --out and --plot before the run: ending, folder, not an input, not a user's file."""
+    if args.out:
+        check_output(args.out, (".json", ".csv"), "--out", inputs)
+    if args.plot:
+        check_output(args.plot, (".png", ".svg", ".pdf"), "--plot", inputs)
+
+
+def machine_from_cli(args: argparse.Namespace) -> Machine:
+    """The machine the arguments name; a bad description option is named as typed.
+
+    ``--polynomial X.EYQ=2`` is reported as ``--polynomial``, not as the keyword option
+    of :func:`~urdf_accuracy.load_machine` it becomes.
+    """
+    try:
+        return machine_from_args(args)
+    except MachineOptionError as exc:
+        raise relabelled(exc, CLI_OPTIONS) from None
 
 
 def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
+    check_formulation_options(
+        args.formulation,
+        {
+            "orientation_target": args.orientation_target,
+            "poses": args.poses,
+            "corners": False if args.no_corners else None,
+            "positions": args.q or None,
+            "f1": args.f1,
+        },
+        _LABELS,
+    )
     inputs = [Path(args.urdf)]
     config: dict[str, object] = {}
     if args.config:
         config = read_mapping_config(args.config)
         inputs.append(Path(args.config))
-    _check_not_inputs(args, inputs)
-    if args.out and Path(args.out).suffix.lower() not in (".json", ".csv"):
-        raise MappingConfigError("--out", args.out, "give a file ending in .json or .csv")
-    if args.plot and Path(args.plot).suffix.lower() not in (".png", ".svg", ".pdf"):
-        raise MappingConfigError("--plot", args.plot, "give a file ending in .png, .svg or .pdf")
     bounds = dict(config.get("bounds") or {})  # type: ignore[arg-type]
     for kind, text in (("length", args.length_bounds), ("angle", args.angle_bounds)):
         pair = _pair(text, f"--{kind}-bounds")
         if pair is not None:
             bounds[kind] = pair
-    machine = machine_from_args(args)
+    machine = machine_from_cli(args)
     if machine.sidecar:
         inputs.append(Path(machine.sidecar))
     for files in machine.description.tables.values():
         inputs += [Path(f) for f in files]
-    _check_not_inputs(args, inputs)
+    _check_outputs(args, inputs)
     result = map_accuracy(
         machine,
         args.formulation,
@@ -163,7 +192,7 @@ def run(args: argparse.Namespace) -> int:
         bounds=bounds or None,
         cost=config.get("cost"),  # type: ignore[arg-type]
         poses=args.poses,
-        corners=not args.no_corners,
+        corners=False if args.no_corners else None,
         positions=pose_from_args(args.q) if args.q else None,
         f1=args.f1,
         pop=args.pop,
@@ -203,15 +232,15 @@ def report(result: MappingResult) -> str:
     sel = result.selected
     if paper:
         lines.append(
-            f"Target: m_E <= {s['target']:g} (the paper's dE in mm against m_E in rad); "
+            f"Target: m_E <= {figure(s['target'])} (the paper's dE in mm against m_E in rad); "
             f"f1 = {'(t_x + t_y + t_z) / m_E' if s['f1'] == 'paper' else 'd_E, eq. (12)'}"
         )
         rows = [
             [
                 "selected (" + result.selection + ")",
-                f"{sel.objectives['f1']:.5f}",
-                f"{sel.objectives['cost']:.5f}",
-                f"{sel.measures['m_E']:.5f}",
+                figure(sel.objectives["f1"]),
+                figure(sel.objectives["cost"]),
+                figure(sel.measures["m_E"]),
             ]
         ]
         if result.paper_design is not None:
@@ -219,9 +248,9 @@ def report(result: MappingResult) -> str:
             rows.append(
                 [
                     "the paper's design (Table 1)",
-                    f"{p.objectives['f1']:.5f}",
-                    f"{p.objectives['cost']:.5f}",
-                    f"{p.measures['m_E']:.5f}",
+                    figure(p.objectives["f1"]),
+                    figure(p.objectives["cost"]),
+                    figure(p.measures["m_E"]),
                 ]
             )
             dominating = [
@@ -244,38 +273,56 @@ def report(result: MappingResult) -> str:
         target = s["target"]
         orientation = s["orientation_target"]
         lines.append(
-            f"Target: worst-case tool position error <= {target / UM:.4g} um over "
+            f"Target: worst-case tool position error <= {figure(target / UM)} um over "
             f"{s['n_poses']} poses"
-            + (f", orientation <= {orientation / URAD:.4g} urad" if orientation is not None else "")
+            + (
+                f", orientation <= {figure(orientation / URAD)} urad"
+                if orientation is not None
+                else ""
+            )
         )
         exact = result.reference_cost(sel.objectives["accuracy"])
         rows = [
             [
                 f"selected ({result.selection})",
-                f"{sel.objectives['cost']:.5f}",
-                f"{sel.objectives['accuracy'] / UM:.4f}",
-                f"{sel.measures['orientation'] / URAD:.4f}",
+                figure(sel.objectives["cost"]),
+                figure(sel.objectives["accuracy"] / UM),
+                figure(sel.measures["orientation"] / URAD),
             ]
         ]
         lines += [
             "",
             table(["design", "cost", "accuracy (um)", "orientation (urad)"], rows),
-            f"Exact optimum at that accuracy (scipy): cost {exact:.5f}. Hypervolume of the "
+            f"Exact optimum at that accuracy (scipy): cost {figure(exact)}. Hypervolume of the "
             f"NSGA-II front / exact front: {result.hypervolume_ratio:.4f}",
         ]
     lines += ["", "Accuracy of every unit (the selected design):", unit_table(result)]
     return "\n".join(lines)
 
 
-def _number(value: float, digits: str) -> str:
-    """The paper's five decimals (as its Table 1), or three significant digits when smaller."""
-    if digits != "paper":
-        return format(value, digits)
-    return f"{value:.5f}" if value == 0 or abs(value) >= 1e-5 else f"{value:.2e}"
+def figure(value: float, digits: int = 4) -> str:
+    """A number with ``digits`` significant figures, never in exponent form and never "-0".
+
+    ``4.88e-06`` -> ``"0.000004880"``, ``13.09873`` -> ``"13.10"``, ``0`` -> ``"0"``.
+    """
+    value = float(value)
+    if not math.isfinite(value):
+        return str(value)
+    if value == 0:
+        return "0"
+    exponent = int(f"{value:.{digits - 1}e}".split("e")[1])  # after rounding
+    decimals = digits - 1 - exponent
+    if decimals <= 0:
+        return f"{round(value, decimals):.0f}"
+    return f"{value:.{decimals}f}"
 
 
 def unit_table(result: MappingResult) -> str:
-    """Components as rows, units as columns, like the paper's Table 1."""
+    """Components as rows, units as columns, like the paper's Table 1.
+
+    Lengths in um and angles in urad (the paper formulation's mm and rad converted), each
+    with four significant figures.
+    """
     units = result.selected.units
     paper = result.formulation == "paper"
     components: list[str] = []
@@ -284,22 +331,20 @@ def unit_table(result: MappingResult) -> str:
     rows = []
     for c in components:
         unit_of = next(u.component_units[c] for u in units if c in u.components)
-        if paper:
-            label, scale, digits = f"{c} ({unit_of})", 1.0, "paper"
-        else:
-            label = f"{c} ({'um' if unit_of == 'm' else 'urad'})"
-            scale, digits = 1e-6, ".4g"
+        factor, shown = _TABLE_UNITS[unit_of]
         rows.append(
-            [label]
-            + [
-                _number(u.components[c] / scale, digits) if c in u.components else "-"
-                for u in units
-            ]
+            [f"{c} ({shown})"]
+            + [figure(u.components[c] * factor) if c in u.components else "-" for u in units]
         )
+    factor, shown = _TABLE_UNITS[units[0].value_unit] if units else (1.0, "")
+    rows.append(
+        [f"{'e' if paper else 'share'} ({shown})"] + [figure(u.value * factor) for u in units]
+    )
     if paper:
-        rows.append(["e (mm)"] + [f"{u.value:.5f}" for u in units])
-        note = "e: translation along the unit's own error-screw axis (eq. 12)"
+        note = (
+            "e: translation along the unit's own error-screw axis (eq. 12); the result file "
+            "keeps the paper's mm and rad"
+        )
     else:
-        rows.append(["share (um)"] + [f"{u.value / UM:.4g}" for u in units])
         note = "share: the unit's own worst-case part of the tool position error"
     return table(["component"] + [u.name for u in units], rows) + "\n" + note
