@@ -67,6 +67,7 @@ from .mapping import (
     MappingDesign,
     MappingResult,
     UnitAccuracy,
+    check_formulation_options,
     map_accuracy,
     read_mapping_config,
 )
@@ -138,6 +139,7 @@ __all__ = [
     "ViewOutputError",
     "ViewServerError",
     "analyze_errors",
+    "check_formulation_options",
     "contribution_ranking",
     "design_values",
     "error_jacobian",

@@ -38,6 +38,8 @@ def is_ours(path: Path) -> bool:
             return isinstance(content, dict) and content.get("generator") == GENERATOR
         if suffix == ".csv":
             return head.startswith(CSV_MARK)
+        if suffix in (".svg", ".pdf"):  # matplotlib's Creator metadata
+            return GENERATOR in path.read_bytes()[:65536].decode("latin-1")
         if suffix in (".html", ".htm"):
             return HTML_MARK in head or 'name="generator" content="urdf_accuracy' in head
     except (OSError, ValueError):

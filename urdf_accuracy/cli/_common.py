@@ -9,9 +9,10 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from .._description import CLI_OPTIONS, relabelled
 from .._json import json_ready
 from .._machine import Machine, load_machine
-from ..exceptions import QuantityError
+from ..exceptions import MachineOptionError, QuantityError
 
 
 def add_machine_arguments(parser: argparse.ArgumentParser) -> None:
@@ -106,6 +107,13 @@ def machine_from_args(args: argparse.Namespace) -> Machine:
                 key, f"--polynomial {key}={degree}: write JOINT.MOTION=DEGREE, e.g. X.EYX=2"
             )
         motions.setdefault(joint, {})[motion] = int(degree)
+    try:
+        return _load(args, sidecar, motions)
+    except MachineOptionError as exc:  # name the option as typed: --polynomial, not motions=
+        raise relabelled(exc, CLI_OPTIONS) from None
+
+
+def _load(args: argparse.Namespace, sidecar: object, motions: dict) -> Machine:
     return load_machine(
         args.urdf,
         tool=args.tool,

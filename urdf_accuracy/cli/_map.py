@@ -6,10 +6,9 @@ import argparse
 import math
 from pathlib import Path
 
-from .. import Machine, MappingResult, map_accuracy, read_mapping_config
-from .._description import CLI_OPTIONS, relabelled
+from .. import MappingResult, map_accuracy, read_mapping_config
 from .._outputs import check_output
-from ..exceptions import MachineOptionError, MappingConfigError
+from ..exceptions import MappingConfigError
 from ..mapping import check_formulation_options
 from ._common import add_machine_arguments, machine_from_args, pose_from_args, print_json, table
 
@@ -143,18 +142,6 @@ def _check_outputs(args: argparse.Namespace, inputs: list[Path]) -> None:
         check_output(args.plot, (".png", ".svg", ".pdf"), "--plot", inputs)
 
 
-def machine_from_cli(args: argparse.Namespace) -> Machine:
-    """The machine the arguments name; a bad description option is named as typed.
-
-    ``--polynomial X.EYQ=2`` is reported as ``--polynomial``, not as the keyword option
-    of :func:`~urdf_accuracy.load_machine` it becomes.
-    """
-    try:
-        return machine_from_args(args)
-    except MachineOptionError as exc:
-        raise relabelled(exc, CLI_OPTIONS) from None
-
-
 def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
     check_formulation_options(
@@ -178,7 +165,7 @@ def run(args: argparse.Namespace) -> int:
         pair = _pair(text, f"--{kind}-bounds")
         if pair is not None:
             bounds[kind] = pair
-    machine = machine_from_cli(args)
+    machine = machine_from_args(args)
     if machine.sidecar:
         inputs.append(Path(machine.sidecar))
     for files in machine.description.tables.values():

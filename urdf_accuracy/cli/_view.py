@@ -8,8 +8,7 @@ import sys
 from .. import errors_from_result, read_errors_file, show
 from .._parameters import error_vector
 from ..exceptions import QuantityError, ViewServerError
-from ._common import add_machine_arguments, add_pose_argument, pose_from_args
-from ._map import machine_from_cli
+from ._common import add_machine_arguments, add_pose_argument, machine_from_args, pose_from_args
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -71,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
         raise ViewServerError(
             args.port, "--port must be a whole number 0 .. 65535 (0: any free port)"
         )
-    machine = machine_from_cli(args)
+    machine = machine_from_args(args)
     pose = pose_from_args(args.q)
     errors = None
     if args.errors:
