@@ -211,3 +211,16 @@ def test_cli_never_writes_over_a_measured_table(capsys):
     assert main(["map", urdf, "--sidecar", sidecar, "--out", str(table), "--quiet"]) == 2
     assert "is one of the inputs; not replacing it" in capsys.readouterr().err
     assert table.read_bytes() == before
+
+
+def test_result_names_parameters_by_iso_230(tmp_path):
+    import urdf_accuracy as ua
+
+    machine = ua.load_machine(ROBOTS / "head_table_5axis.urdf")
+    result = ua.map_accuracy(
+        machine, "tolerance", target="30um", poses=5, pop=20, gen=3, reference_levels=5
+    )
+    iso = result.to_dict()["iso_names"]
+    assert set(iso) == set(machine.parameter_names)
+    assert {p.iso_name for p in machine.parameters if p.iso_name} <= set(iso.values())
+    assert any(name and "0" in name for name in iso.values())  # location errors, e.g. X0C

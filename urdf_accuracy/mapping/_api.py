@@ -283,6 +283,7 @@ def map_accuracy(
         objective_names=problem.objective_names,
         objective_units=objective_units,
         parameter_names=tuple(p.name for p in problem.parameters),
+        iso_names=tuple(p.iso_name for p in problem.parameters),
         variable_units=problem.variable_units,
         pareto_set=outcome.X,
         pareto_front=outcome.F,

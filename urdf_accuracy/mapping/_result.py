@@ -97,6 +97,8 @@ class MappingResult:
         paper_design: The paper's reported design, evaluated (paper formulation on the paper's
             machine), as a :class:`MappingDesign`; else None.
         wall_time: Seconds the mapping took.
+        iso_names: The ISO 230 name of each parameter (None where it has none), in the order
+            of ``parameter_names``.
     """
 
     formulation: str
@@ -120,6 +122,7 @@ class MappingResult:
     hypervolume_reference_point: tuple[float, float] | None = None
     paper_design: MappingDesign | None = None
     wall_time: float = 0.0
+    iso_names: tuple[str | None, ...] = ()
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, MappingResult):
@@ -162,6 +165,7 @@ class MappingResult:
             "settings": self.settings,
             "objective_units": self.objective_units,
             "variable_units": dict(zip(self.parameter_names, self.variable_units, strict=True)),
+            "iso_names": dict(zip(self.parameter_names, self.iso_names, strict=False)),
             "measure_units": self.measure_units,
             "front": [{k: v for k, v in d.to_dict().items() if k != "units"} for d in self.front],
             "selected": {**self.selected.to_dict(), "selection": self.selection},
