@@ -30,7 +30,7 @@ def vmc():
 def test_paper_cli_prints_the_papers_design_beside_the_result(capsys):
     assert main(["map", PALLET, "--formulation", "paper", "--quiet"]) == 0
     out = capsys.readouterr().out
-    assert "the paper's design (Table 1)  0.003690  4.791" in out
+    assert "the paper's design (Table 1)  0.003690  4.79088" in out
     assert "population 16, 30 generations, seed 0" in out
     assert "dx (um)" in out and "da (urad)" in out and "e (um)" in out
     assert "dominate the paper's design" in out

@@ -226,7 +226,7 @@ def report(result: MappingResult) -> str:
             [
                 "selected (" + result.selection + ")",
                 figure(sel.objectives["f1"]),
-                figure(sel.objectives["cost"]),
+                figure(sel.objectives["cost"], 6),
                 figure(sel.measures["m_E"]),
             ]
         ]
@@ -236,7 +236,7 @@ def report(result: MappingResult) -> str:
                 [
                     "the paper's design (Table 1)",
                     figure(p.objectives["f1"]),
-                    figure(p.objectives["cost"]),
+                    figure(p.objectives["cost"], 6),
                     figure(p.measures["m_E"]),
                 ]
             )
@@ -272,7 +272,7 @@ def report(result: MappingResult) -> str:
         rows = [
             [
                 f"selected ({result.selection})",
-                figure(sel.objectives["cost"]),
+                figure(sel.objectives["cost"], 6),
                 figure(sel.objectives["accuracy"] / UM),
                 figure(sel.measures["orientation"] / URAD),
             ]
