@@ -349,3 +349,36 @@ def test_check_options(tmp_path, vmc, capsys):
     assert "pose-samples; at most 50,000,000" in capsys.readouterr().err
     assert main(["errormap", str(VMC), "--result", str(path), "--grid", "200"]) == 2
     assert "--poses" in capsys.readouterr().err
+
+
+def test_bad_seed_and_malformed_result(tmp_path, vmc, capsys):
+    path = _result_file(tmp_path, vmc)
+    for command in ("errormap", "check"):
+        assert main([command, str(VMC), "--result", str(path), "--poses", "3", "--seed", "-1"]) == 2
+        assert "the seed must be a whole number >= 0, got -1" in capsys.readouterr().err
+    for extra, match in (
+        ({"settings": "x"}, "'settings' must be a JSON object"),
+        ({"poses": [1, 2]}, "'poses' must be a list"),
+    ):
+        bad = _result_file(tmp_path, vmc, **extra)
+        assert main(["check", str(VMC), "--result", str(bad), "--samples", "5"]) == 2
+        assert match in capsys.readouterr().err
+
+
+def test_errors_file_not_utf8(tmp_path, vmc):
+    path = tmp_path / "e.toml"
+    path.write_bytes(b'"X.dx" = "3\xb5m"\n')  # latin-1 micro sign
+    with pytest.raises(ua.ErrorsFileError, match="cannot be read as UTF-8 text"):
+        ua.load_errors(vmc, path)
+
+
+def test_tool_errors_in_chunks_equal_one_batch(vmc, rng, monkeypatch):
+    from urdf_accuracy import _batch
+
+    draws = rng.uniform(-1, 1, (25, 18)) * TOL
+    pose = {"X": 0.1, "Y": -0.2, "Z": 0.3}
+    whole = ua.tool_errors_exact(vmc, draws, [pose])
+    monkeypatch.setattr(_batch, "CHUNK", 4)
+    chunked = ua.tool_errors_exact(vmc, draws, [pose])
+    np.testing.assert_array_equal(whole.position, chunked.position)
+    np.testing.assert_array_equal(whole.orientation, chunked.orientation)

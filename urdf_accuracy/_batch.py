@@ -47,7 +47,17 @@ class Site:
 
 
 def perturbation_sites(machine: Machine) -> tuple[Site, ...]:
-    """The sites of the machine's errors, ordered from the root outwards along each chain."""
+    """The sites of the machine's errors, ordered from the root outwards along each chain.
+
+    Computed once per machine (a Machine does not change).
+    """
+    cached = machine.__dict__.get("_perturbation_sites")
+    if cached is None:
+        cached = machine.__dict__["_perturbation_sites"] = _perturbation_sites(machine)
+    return cached
+
+
+def _perturbation_sites(machine: Machine) -> tuple[Site, ...]:
     parent_of = {child: parent for _, parent, child in machine._tree.joints.values()}
 
     def depth(link: str) -> int:
@@ -196,12 +206,48 @@ def tool_errors_exact(
         J = error_jacobian(machine, q)
         p = tool_placement(machine, q).translation
         known = measured_error_motions(machine, q)
-        D = displacements(machine, errors[index] if per_pose else errors, J, known)
-        positions.append(np.einsum("sij,j->si", D[:, :3, :3], p) + D[:, :3, 3] - p)
+        dp, angle = tool_errors_at_pose(machine, errors[index] if per_pose else errors, J, p, known)
+        positions.append(dp)
+        angles.append(angle)
+    return ToolErrors(np.stack(positions), np.stack(angles))
+
+
+#: Error samples handled in one array operation at most (bounds the memory of a pose).
+CHUNK = 100_000
+
+
+def tool_errors_at_pose(
+    machine: Machine,
+    errors: np.ndarray,
+    jacobian: np.ndarray,
+    tool_position: np.ndarray,
+    known: Mapping[str, np.ndarray] | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Exact tool errors of S error vectors at one pose, in chunks of :data:`CHUNK`.
+
+    Args:
+        machine: The machine.
+        errors: Error vectors, SI, shape (S, n).
+        jacobian: The error Jacobian at the pose, shape (6, n).
+        tool_position: The nominal tool point in workpiece coordinates (m), shape (3,).
+        known: Error motions known at the pose (measured tables), see :func:`displacements`.
+
+    Returns:
+        Position errors in workpiece coordinates (m), shape (S, 3), and orientation error
+        angles (rad), shape (S,).
+    """
+    errors = np.atleast_2d(errors)
+    p = np.asarray(tool_position, dtype=float)
+    positions = np.empty((errors.shape[0], 3))
+    angles = np.empty(errors.shape[0])
+    for start in range(0, errors.shape[0], CHUNK):
+        part = slice(start, start + CHUNK)
+        D = displacements(machine, errors[part], jacobian, known)
+        positions[part] = np.einsum("sij,j->si", D[:, :3, :3], p) + D[:, :3, 3] - p
         trace = np.trace(D[:, :3, :3], axis1=1, axis2=2)
         # the angle from the skew part is accurate for small rotations
         skew = 0.5 * np.stack(
             [D[:, 2, 1] - D[:, 1, 2], D[:, 0, 2] - D[:, 2, 0], D[:, 1, 0] - D[:, 0, 1]], axis=1
         )
-        angles.append(np.arctan2(np.linalg.norm(skew, axis=1), 0.5 * (trace - 1.0)))
-    return ToolErrors(np.stack(positions), np.stack(angles))
+        angles[part] = np.arctan2(np.linalg.norm(skew, axis=1), 0.5 * (trace - 1.0))
+    return positions, angles

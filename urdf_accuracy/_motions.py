@@ -144,11 +144,14 @@ def read_error_table(
     if not Path(path).is_file():
         raise ErrorTableError(path_s, f"no such file; give a CSV error table for joint {joint!r}")
     rows: list[tuple[int, list[str]]] = []
-    with open(path, newline="", encoding="utf-8") as handle:
-        for number, row in enumerate(csv.reader(handle), start=1):
-            if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
-                continue
-            rows.append((number, row))
+    try:
+        with open(path, newline="", encoding="utf-8") as handle:
+            for number, row in enumerate(csv.reader(handle), start=1):
+                if not row or not "".join(row).strip() or row[0].lstrip().startswith("#"):
+                    continue
+                rows.append((number, row))
+    except (OSError, UnicodeDecodeError, csv.Error) as exc:
+        raise ErrorTableError(path_s, f"cannot be read as a UTF-8 CSV file: {exc}") from None
     if not rows:
         raise ErrorTableError(path_s, "the table is empty; write a header row, then data rows")
     header_line, header = rows[0]

@@ -231,7 +231,10 @@ def read_errors_file(path: str | os.PathLike) -> dict[str, object]:
     path = Path(path)
     if not path.is_file():
         raise ErrorsFileError(str(path), "no such file; give a JSON or TOML file of errors")
-    text = path.read_text(encoding="utf-8")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ErrorsFileError(str(path), f"cannot be read as UTF-8 text: {exc}") from None
     suffix = path.suffix.lower()
     readers = [("JSON", json.loads), ("TOML", tomllib.loads)]
     if suffix == ".toml":

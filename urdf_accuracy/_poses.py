@@ -64,6 +64,10 @@ def sample_poses(
     Returns:
         ``[{joint: position (m or rad)}]`` for the settable units.
     """
+    if not isinstance(seed, int) or seed < 0:
+        raise UrdfAccuracyError(f"the seed must be a whole number >= 0, got {seed!r}")
+    if n < 0:
+        raise UrdfAccuracyError(f"the number of random poses must be >= 0, got {n}")
     home = machine.home_positions()
     out: list[dict[str, float]] = []
     if corners:

@@ -7,7 +7,7 @@ import argparse
 import numpy as np
 
 from .._outputs import check_output
-from .._parameters import error_vector, read_errors_file
+from .._parameters import load_errors
 from ..exceptions import UrdfAccuracyError
 from ..workspace import contribution_ranking, error_map
 from ._common import add_machine_arguments, machine_from_args, print_json, table, vector
@@ -41,21 +41,21 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
+    if args.chart and not args.result:
+        raise UrdfAccuracyError("--chart needs --result: contributions are shares of tolerances")
     for option, path in (("--plot", args.plot), ("--chart", args.chart)):
         if path:
             check_output(path, (".png",), option, [args.urdf, args.errors, args.result])
     machine = machine_from_args(args)
     allocation = None
     if args.errors:
-        errors = error_vector(machine, read_errors_file(args.errors), source=args.errors)
+        errors = load_errors(machine, args.errors)
         poses = poses_from_args(machine, args)
         result = error_map(machine, poses, errors=errors)
     else:
         allocation = allocation_from_args(machine, args.result)
         poses = poses_from_args(machine, args, allocation)
         result = error_map(machine, poses, tolerances=allocation.tolerances)
-    if args.chart and allocation is None:
-        raise UrdfAccuracyError("--chart needs --result: contributions are shares of tolerances")
     contributions = (
         contribution_ranking(machine, allocation.tolerances, poses) if allocation else None
     )

@@ -242,7 +242,10 @@ def read_mapping_config(path: str | os.PathLike) -> dict[str, object]:
 
     if not path.is_file():
         raise fail("no such file; give a TOML or JSON file with [cost] and/or [bounds] tables")
-    text = path.read_text(encoding="utf-8")
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise fail(f"cannot be read as UTF-8 text: {exc}") from None
     try:
         content = json.loads(text) if path.suffix.lower() == ".json" else tomllib.loads(text)
     except (ValueError, tomllib.TOMLDecodeError) as exc:

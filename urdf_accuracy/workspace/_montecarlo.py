@@ -8,11 +8,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._batch import displacements
-from .._kinematics import error_jacobian, measured_error_motions, tool_placement
+from .._batch import tool_errors_at_pose
+from .._kinematics import (
+    error_jacobian,
+    measured_error_motions,
+    tool_placement,
+    tool_point_jacobian,
+)
 from .._machine import Machine
 from ..exceptions import UrdfAccuracyError
-from ._tolerances import point_jacobians
 
 PERCENTILES = (50.0, 90.0, 95.0, 99.0, 99.9)
 #: Pose-samples of one check at most: two float arrays of this size are kept.
@@ -144,6 +148,8 @@ def monte_carlo_check(
     """
     if distribution not in ("uniform", "normal"):
         raise UrdfAccuracyError(f"unknown distribution {distribution!r}; valid: uniform, normal")
+    if not isinstance(seed, int) or seed < 0:
+        raise UrdfAccuracyError(f"the seed must be a whole number >= 0, got {seed!r}")
     if not k > 0:
         raise UrdfAccuracyError(f"k (sigmas per tolerance) must be positive, got {k:g}")
     if samples < 1:
@@ -162,6 +168,7 @@ def monte_carlo_check(
     sigma = t / math.sqrt(3.0) if distribution == "uniform" else t / k
     errors = np.empty((len(poses), samples))
     angles = np.empty((len(poses), samples))
+    worst_case = rss = 0.0
     for index, pose in enumerate(poses):
         if distribution == "uniform":
             draws = rng.uniform(-1.0, 1.0, (samples, t.size)) * t
@@ -170,17 +177,15 @@ def monte_carlo_check(
         q = machine.configuration(pose)
         J = error_jacobian(machine, q)
         p = tool_placement(machine, q).translation
-        D = displacements(machine, draws, J, measured_error_motions(machine, q))
-        dp = np.einsum("sij,j->si", D[:, :3, :3], p) + D[:, :3, 3] - p
-        errors[index] = np.abs(dp).max(axis=1)
-        skew = 0.5 * np.stack(
-            [D[:, 2, 1] - D[:, 1, 2], D[:, 0, 2] - D[:, 2, 0], D[:, 1, 0] - D[:, 0, 1]], axis=1
+        dp, angles[index] = tool_errors_at_pose(
+            machine, draws, J, p, measured_error_motions(machine, q)
         )
-        trace = np.trace(D[:, :3, :3], axis1=1, axis2=2)
-        angles[index] = np.arctan2(np.linalg.norm(skew, axis=1), 0.5 * (trace - 1.0))
+        errors[index] = np.abs(dp).max(axis=1)
+        Jp = tool_point_jacobian(J, p)
+        worst_case = max(worst_case, float((np.abs(Jp) @ t).max()))
+        rss = max(rss, float(3.0 * np.sqrt(((Jp * sigma) ** 2).sum(axis=1)).max()))
         if progress is not None:
             progress(index + 1, len(poses))
-    Jp = point_jacobians(machine, poses)
     return MonteCarloResult(
         distribution=distribution,
         k=k,
@@ -190,7 +195,7 @@ def monte_carlo_check(
         orientation_target=orientation_target,
         errors=errors,
         orientation=angles,
-        first_order_worst_case=float((np.abs(Jp) @ t).max()),
-        rss_estimate=float(3.0 * np.sqrt(((Jp * sigma) ** 2).sum(axis=2)).max()),
+        first_order_worst_case=worst_case,
+        rss_estimate=rss,
         seed=seed,
     )

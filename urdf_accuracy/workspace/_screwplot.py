@@ -9,6 +9,7 @@ import pinocchio as pin
 
 from .._analysis import ErrorAnalysis
 from .._machine import Machine
+from .._outputs import PNG_METADATA
 
 
 def plot_error_screw(
@@ -92,5 +93,5 @@ def plot_error_screw(
     )
     ax.legend(loc="upper left", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    fig.savefig(path, dpi=110, metadata=PNG_METADATA)
     plt.close(fig)

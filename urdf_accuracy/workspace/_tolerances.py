@@ -12,6 +12,7 @@ import numpy as np
 from .._kinematics import error_jacobian, tool_placement, tool_point_jacobian
 from .._machine import Machine
 from .._result_file import design_values, read_result_file
+from ..exceptions import ResultFileError
 
 
 @dataclass(frozen=True, eq=False)
@@ -57,9 +58,15 @@ def read_allocation(machine: Machine, path: str | os.PathLike) -> AllocationFile
     content = read_result_file(path)
     tolerances, formulation = design_values(machine, content, str(path))
     settings = content.get("settings") or {}
+    if not isinstance(settings, Mapping):
+        raise ResultFileError(str(path), "'settings' must be a JSON object")
     target = settings.get("target") if formulation == "tolerance" else None
     orientation = settings.get("orientation_target")
     poses = content.get("poses")
+    if poses is not None and (
+        not isinstance(poses, list) or not all(isinstance(p, Mapping) for p in poses)
+    ):
+        raise ResultFileError(str(path), "'poses' must be a list of {joint: position} objects")
     return AllocationFile(
         path=Path(path),
         formulation=formulation,
