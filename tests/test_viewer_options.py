@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 from conftest import VMC
 
@@ -84,3 +86,12 @@ def test_the_vmc_screenshot_caption_states_the_computed_axis():
     tilt = np.degrees(np.arccos(abs(screw.direction[2])))
     assert f"{tilt:.0f}° from vertical" in caption
     assert f"passes {np.linalg.norm(screw.point):.2f} m from the workpiece origin" in caption
+
+
+def test_html_page_must_end_in_html(tmp_path, capsys):
+    from urdf_accuracy.cli import main
+
+    robots = Path(__file__).resolve().parents[1] / "robots"
+    assert main(["view", str(robots / "vmc_3axis.urdf"), "--html", str(tmp_path / "out.txt")]) == 2
+    assert "must end in .html or .htm" in capsys.readouterr().err
+    assert not (tmp_path / "out.txt").exists()

@@ -166,6 +166,8 @@ def check_html_path(path: str | os.PathLike) -> Path:
     path = Path(path)
     if path.is_dir():
         raise ViewOutputError(str(path), "is a folder; give a file name ending in .html")
+    if path.suffix.lower() not in (".html", ".htm"):
+        raise ViewOutputError(str(path), "the static page must end in .html or .htm")
     if path.exists() and not is_generated(path):
         raise ViewOutputError(
             str(path),
