@@ -143,13 +143,24 @@ def test_api_refuses_options_of_the_other_formulation(no_run, formulation, kwarg
         map_accuracy(PALLET, formulation, **kwargs)
 
 
-@pytest.mark.parametrize(
-    ("option", "prefix"), [("--target", "target"), ("--orientation-target", "orientation target")]
-)
-def test_a_bad_target_is_named_once(no_run, capsys, option, prefix):
+@pytest.mark.parametrize("option", ["--target", "--orientation-target"])
+def test_a_bad_target_is_named_once(no_run, capsys, option):
     assert main(["map", VMC, "--quiet", option, "nan"]) == 2
     err = capsys.readouterr().err.strip()
-    assert err == f"urdf-accuracy: error: {prefix}: 'nan' is not a finite value"
+    assert err == f"urdf-accuracy: error: {option}: 'nan' is not a finite value"
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--gen", "0"], "--gen: must be a positive whole number"),
+        (["--pop", "2"], "--pop: NSGA-II needs a population of at least 4"),
+        (["--length-bounds", "50um,1um"], "--length-bounds: the lower bound '50um' is above"),
+    ],
+)
+def test_settings_are_named_as_typed(no_run, capsys, argv, message):
+    assert main(["map", VMC, "--quiet", *argv]) == 2
+    assert message in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(

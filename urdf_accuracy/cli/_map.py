@@ -142,6 +142,28 @@ def _check_outputs(args: argparse.Namespace, inputs: list[Path]) -> None:
         check_output(args.plot, (".png", ".svg", ".pdf"), "--plot", inputs)
 
 
+#: Settings of map_accuracy as the options that set them on the command line.
+_OPTIONS = {
+    "generations": "--gen",
+    "population": "--pop",
+    "seed": "--seed",
+    "poses": "--poses",
+    "target": "--target",
+    "orientation target": "--orientation-target",
+    "length bounds": "--length-bounds",
+    "angle bounds": "--angle-bounds",
+}
+
+
+def _as_typed(exc: MappingConfigError) -> MappingConfigError:
+    """The error with the setting named as the option the user typed (not from a file)."""
+    option = _OPTIONS.get(exc.setting)
+    if option is None or exc.source is not None:
+        return exc
+    message = str(exc).removeprefix(f"{exc.setting}: ")
+    return MappingConfigError(option, exc.value, message)
+
+
 def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
     check_formulation_options(
@@ -171,25 +193,28 @@ def run(args: argparse.Namespace) -> int:
     for files in machine.description.tables.values():
         inputs += [Path(f) for f in files]
     _check_outputs(args, inputs)
-    result = map_accuracy(
-        machine,
-        args.formulation,
-        target=args.target,
-        orientation_target=args.orientation_target,
-        bounds=bounds or None,
-        cost=config.get("cost"),  # type: ignore[arg-type]
-        poses=args.poses,
-        corners=False if args.no_corners else None,
-        positions=pose_from_args(args.q) if args.q else None,
-        f1=args.f1,
-        pop=args.pop,
-        gen=args.gen,
-        seed=args.seed,
-        sampling=args.sampling,
-        select=args.select,
-        progress=None if not args.quiet else False,
-        source=args.config,
-    )
+    try:
+        result = map_accuracy(
+            machine,
+            args.formulation,
+            target=args.target,
+            orientation_target=args.orientation_target,
+            bounds=bounds or None,
+            cost=config.get("cost"),  # type: ignore[arg-type]
+            poses=args.poses,
+            corners=False if args.no_corners else None,
+            positions=pose_from_args(args.q) if args.q else None,
+            f1=args.f1,
+            pop=args.pop,
+            gen=args.gen,
+            seed=args.seed,
+            sampling=args.sampling,
+            select=args.select,
+            progress=None if not args.quiet else False,
+            source=args.config,
+        )
+    except MappingConfigError as exc:
+        raise _as_typed(exc) from None
     if args.out:
         result.write(args.out)
     if args.plot:
