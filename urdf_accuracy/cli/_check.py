@@ -52,6 +52,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Run the subcommand."""
+    if args.samples < 1:
+        raise UrdfAccuracyError(f"--samples must be at least 1, got {args.samples}")
     if args.k is not None and args.dist != "normal":
         raise UrdfAccuracyError("--k applies to --dist normal only (uniform draws fill [-t, t])")
     machine = machine_from_args(args)

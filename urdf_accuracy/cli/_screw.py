@@ -63,14 +63,7 @@ def report(machine: Machine, a: ErrorAnalysis) -> str:
     lines = [
         f"Machine {machine.name!r}: tool {machine.tool!r} relative to workpiece "
         f"{machine.workpiece!r}, in workpiece coordinates",
-        "Pose: "
-        + (
-            ", ".join(
-                f"{n}={v * 1e3:g} mm" if machine.unit(n).is_linear else f"{n}={np.degrees(v):g} deg"
-                for n, v in a.positions.items()
-            )
-            or "-"
-        ),
+        "Pose: " + machine.format_positions(a.positions),
         "",
         table(
             ["error twist", "linear v (um)", "angular w (urad)"],
