@@ -178,3 +178,13 @@ def test_tool_point_jacobian(vmc, rng):
 def test_configuration_vector_shape_checked(vmc):
     with pytest.raises(ValueError, match=r"shape \(3,\)"):
         ua.error_jacobian(vmc, np.zeros(4))
+
+
+def test_pose_jacobians_match_the_single_pose_functions(vmc, rng):
+    poses = vmc.random_positions(rng, 4)
+    Jp, Jw = ua.pose_jacobians(vmc, poses)
+    for i, pose in enumerate(poses):
+        J = ua.error_jacobian(vmc, pose)
+        p = ua.tool_placement(vmc, pose).translation
+        np.testing.assert_array_equal(Jp[i], ua.tool_point_jacobian(J, p))
+        np.testing.assert_array_equal(Jw[i], J[3:])

@@ -17,6 +17,7 @@ from ._kinematics import (
     measured_error_twist,
     perturbed_model,
     perturbed_tool_placement,
+    pose_jacobians,
     tool_placement,
     tool_point_jacobian,
 )
@@ -165,6 +166,7 @@ __all__ = [
     "perturbed_model",
     "perturbed_tool_placement",
     "plot_error_screw",
+    "pose_jacobians",
     "read_allocation",
     "read_error_table",
     "read_errors_file",

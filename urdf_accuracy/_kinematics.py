@@ -304,3 +304,25 @@ def tool_point_jacobian(J: np.ndarray, tool_position: np.ndarray) -> np.ndarray:
     skew[..., 2, 0], skew[..., 2, 1] = -p[..., 1], p[..., 0]
     # w x p = -p x w = -[p]x w
     return J[..., :3, :] - skew @ J[..., 3:, :]
+
+
+def pose_jacobians(
+    machine: Machine, poses: Sequence[Mapping[str, object] | np.ndarray]
+) -> tuple[np.ndarray, np.ndarray]:
+    """Tool-point and orientation Jacobians at every pose (one forward pass per pose).
+
+    Returns:
+        ``(Jp, Jw)``, each shape (P, 3, len(machine.parameters)): the first-order tool-point
+        position error (m) and orientation error (rad) in workpiece coordinates per unit
+        error (SI), columns in vector order.
+    """
+    n = len(machine.parameters)
+    Jp = np.empty((len(poses), 3, n))
+    Jw = np.empty((len(poses), 3, n))
+    data = machine._data
+    for i, pose in enumerate(poses):
+        J = error_jacobian(machine, pose)  # leaves the frame placements at the pose in data
+        p = data.oMf[machine.workpiece_frame_id].actInv(data.oMf[machine.tool_frame_id])
+        Jp[i] = tool_point_jacobian(J, np.asarray(p.translation))
+        Jw[i] = J[3:, :]
+    return Jp, Jw

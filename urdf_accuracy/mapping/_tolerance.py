@@ -19,35 +19,11 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from .._kinematics import error_jacobian, tool_placement, tool_point_jacobian
+from .._kinematics import pose_jacobians
 from .._machine import Machine
 from .._parameters import ErrorParameter
 from ..exceptions import InfeasibleTarget
 from ._cost import CostModel
-
-
-#: Corners of the joint box are included while the box has at most this many bounded axes.
-def pose_jacobians(
-    machine: Machine, poses: Sequence[Mapping[str, float]]
-) -> tuple[np.ndarray, np.ndarray]:
-    """Tool-point and orientation Jacobians at every pose.
-
-    Returns:
-        ``(Jp, Jw)``, each shape (P, 3, N), columns in ``machine.parameters`` order:
-        first-order tool-point position error (m) and orientation error (rad) in workpiece
-        coordinates per unit error (SI).
-    """
-    n = len(machine.parameters)
-    columns = [p.index for p in machine.parameters]  # the parameters' order
-    Jp = np.empty((len(poses), 3, n))
-    Jw = np.empty((len(poses), 3, n))
-    for i, pose in enumerate(poses):
-        q = machine.configuration(pose)
-        J = error_jacobian(machine, q)[:, columns]
-        p = np.asarray(tool_placement(machine, q).translation)
-        Jp[i] = tool_point_jacobian(J, p)
-        Jw[i] = J[3:, :]
-    return Jp, Jw
 
 
 def worst_case(sensitivity: np.ndarray, T: np.ndarray) -> np.ndarray:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .._kinematics import error_jacobian, tool_placement, tool_point_jacobian
+from .._kinematics import pose_jacobians
 from .._machine import Machine
 from .._result_file import design_values, read_result_file
 from ..exceptions import ResultFileError
@@ -80,13 +80,7 @@ def read_allocation(machine: Machine, path: str | os.PathLike) -> AllocationFile
 
 def point_jacobians(machine: Machine, poses: Sequence[Mapping[str, object]]) -> np.ndarray:
     """First-order tool-point Jacobians at the poses, shape (P, 3, n) (m per unit error)."""
-    out = []
-    for pose in poses:
-        q = machine.configuration(pose)
-        out.append(
-            tool_point_jacobian(error_jacobian(machine, q), tool_placement(machine, q).translation)
-        )
-    return np.stack(out)
+    return pose_jacobians(machine, poses)[0]
 
 
 def worst_case_errors(
