@@ -104,3 +104,27 @@ def check_output_folder(path: str | os.PathLike, option: str, page: str) -> Path
             "it: choose another folder",
         )
     return path
+
+
+def pyplot():
+    """Matplotlib's pyplot on the Agg backend (no screen needed), imported on first use.
+
+    Raises:
+        ImportError: matplotlib is missing, with how to install it.
+    """
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as exc:  # pragma: no cover - matplotlib is a dependency
+        raise ImportError("figures need matplotlib: pip install matplotlib") from exc
+    return plt
+
+
+def save_figure(figure, path: str | os.PathLike, dpi: int = 110) -> None:
+    """Save a matplotlib figure marked as ours (PNG text chunk, SVG/PDF Creator) and close it."""
+    marked = PNG_METADATA if Path(path).suffix.lower() == ".png" else {"Creator": GENERATOR}
+    figure.tight_layout()
+    figure.savefig(path, dpi=dpi, metadata=marked)
+    pyplot().close(figure)

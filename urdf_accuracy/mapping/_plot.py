@@ -6,7 +6,7 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .._outputs import GENERATOR, PNG_METADATA, check_output
+from .._outputs import check_output, pyplot, save_figure
 
 if TYPE_CHECKING:
     from ._result import MappingResult
@@ -30,13 +30,7 @@ def plot_front(result: MappingResult, path: str | os.PathLike) -> Path:
         ImportError: matplotlib is not installed (with how to install it).
     """
     path = check_output(path, _FORMATS, "plot file")
-    try:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError as exc:  # pragma: no cover - matplotlib is a dependency
-        raise ImportError("plotting the front needs matplotlib: pip install matplotlib") from exc
+    plt = pyplot()
 
     if result.formulation == "paper":
         x_index, y_index, scale, x_label = 0, 1, 1.0, "f1 (mm, the paper's units)"
@@ -91,9 +85,5 @@ def plot_front(result: MappingResult, path: str | os.PathLike) -> Path:
     axes.set_title(title)
     axes.grid(True, alpha=0.3)
     axes.legend(fontsize=8)
-    figure.tight_layout()
-    # PNG: the mark check_output reads; SVG and PDF: their Creator field.
-    marked = PNG_METADATA if path.suffix.lower() == ".png" else {"Creator": GENERATOR}
-    figure.savefig(path, metadata=marked)
-    plt.close(figure)
+    save_figure(figure, path, dpi=100)
     return path

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._machine import Machine
-from .._outputs import PNG_METADATA
+from .._outputs import pyplot, save_figure
 from ._tolerances import point_jacobians
 
 AXES = ("x", "y", "z")
@@ -81,10 +81,7 @@ class Contributions:
 
     def plot(self, path: str, top: int = 20) -> None:
         """Write a PNG bar chart of the largest shares (um) and of the units' shares."""
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = pyplot()
 
         ranked = [r for r in self.ranking() if r[1] > 0][:top]
         fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 5), gridspec_kw={"width_ratios": [3, 2]})
@@ -102,9 +99,7 @@ class Contributions:
         ax2.set_ylabel("share of the worst case (um)")
         ax2.set_title("Per meta-action unit")
         ax2.legend()
-        fig.tight_layout()
-        fig.savefig(path, dpi=110, metadata=PNG_METADATA)
-        plt.close(fig)
+        save_figure(fig, path)
 
 
 def contribution_ranking(

@@ -10,7 +10,7 @@ import numpy as np
 from .._batch import tool_errors_exact
 from .._kinematics import tool_placement
 from .._machine import Machine
-from .._outputs import PNG_METADATA
+from .._outputs import pyplot, save_figure
 from .._parameters import error_vector
 from ._tolerances import worst_case_errors
 
@@ -108,10 +108,7 @@ class ErrorMap:
 
     def plot(self, path: str) -> None:
         """Write a PNG: the tool points coloured by ``|dp|`` (3D) and ``|dp_i|`` per axis."""
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = pyplot()
 
         um = 1e6
         fig = plt.figure(figsize=(12, 5))
@@ -136,9 +133,7 @@ class ErrorMap:
         ax2.set_ylabel("error (um)")
         ax2.set_title("Per workpiece axis")
         ax2.legend()
-        fig.tight_layout()
-        fig.savefig(path, dpi=110, metadata=PNG_METADATA)
-        plt.close(fig)
+        save_figure(fig, path)
 
 
 def error_map(

@@ -18,7 +18,7 @@ import numpy as np
 
 from .._analysis import analyze_errors
 from .._machine import Machine
-from .._outputs import HTML_MARK, check_output_folder
+from .._outputs import HTML_MARK, check_output_folder, pyplot, save_figure
 from .._parameters import COMPONENTS
 from .._result_file import worst_case_vertex
 from .._screw import screw_from_twist
@@ -68,10 +68,7 @@ def _front_png(result: Mapping[str, object]) -> str | None:
         return None
 
     def draw(path: str) -> None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = pyplot()
 
         fig, ax = plt.subplots(figsize=(7, 4.5))
         a, b = names[0], names[1]
@@ -101,9 +98,7 @@ def _front_png(result: Mapping[str, object]) -> str | None:
         ax.set_ylabel(b + unit_of.get(b, ""))
         ax.set_title("Pareto front")
         ax.legend()
-        fig.tight_layout()
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        save_figure(fig, path)
 
     return _png(draw)
 
@@ -310,10 +305,7 @@ def write_report(
     pct = mc.percentiles
 
     def histogram(path: str) -> None:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
+        plt = pyplot()
 
         fig, ax = plt.subplots(figsize=(7, 4))
         ax.hist(mc.errors.ravel() / UM, bins=80, color="tab:blue")
@@ -326,9 +318,7 @@ def write_report(
         ax.set_xlabel("exact tool error max_i |dp_i| (um)")
         ax.set_ylabel("pose-samples")
         ax.legend()
-        fig.tight_layout()
-        fig.savefig(path, dpi=110)
-        plt.close(fig)
+        save_figure(fig, path)
 
     sections.append(
         "<h2>Monte Carlo check</h2>"

@@ -9,7 +9,7 @@ import pinocchio as pin
 
 from .._analysis import ErrorAnalysis
 from .._machine import Machine
-from .._outputs import PNG_METADATA
+from .._outputs import pyplot, save_figure
 
 
 def plot_error_screw(
@@ -26,10 +26,7 @@ def plot_error_screw(
         path: The PNG file.
         pose: Joint positions; default the analysis's.
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     model = machine.model
     data = model.createData()
@@ -92,6 +89,4 @@ def plot_error_screw(
         fontsize=9,
     )
     ax.legend(loc="upper left", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110, metadata=PNG_METADATA)
-    plt.close(fig)
+    save_figure(fig, path)
