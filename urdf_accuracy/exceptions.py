@@ -28,6 +28,20 @@ class UrdfAccuracyError(Exception):
     """Base class of every error raised by urdf_accuracy on bad input."""
 
 
+class FileProblem(UrdfAccuracyError):
+    """A file that cannot be read or written as asked; the base of the file errors.
+
+    Attributes:
+        path: The file.
+        reason: What is wrong with it.
+    """
+
+    def __init__(self, path: str, reason: str):
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"{self.path}: {reason}")
+
+
 class UrdfAccuracyWarning(UserWarning):
     """Base class of the warnings of urdf_accuracy."""
 
@@ -40,18 +54,13 @@ class MeshNotFoundWarning(UrdfAccuracyWarning):
     """Mesh files of a URDF could not be found; the kinematics load regardless."""
 
 
-class MachineFileError(UrdfAccuracyError):
+class MachineFileError(FileProblem):
     """A machine file is missing, unreadable or not well-formed XML.
 
     Attributes:
         path: The file.
         reason: What is wrong with it.
     """
-
-    def __init__(self, path: str, reason: str):
-        self.path = str(path)
-        self.reason = reason
-        super().__init__(f"{self.path}: {reason}")
 
 
 class MachineFileNotFound(MachineFileError, FileNotFoundError):
@@ -172,13 +181,8 @@ class QuantityError(UrdfAccuracyError, ValueError):
         super().__init__(f"{where}{message}")
 
 
-class ErrorsFileError(UrdfAccuracyError):
+class ErrorsFileError(FileProblem):
     """An errors file that cannot be read (missing, not JSON or TOML, wrong shape)."""
-
-    def __init__(self, path: str, reason: str):
-        self.path = str(path)
-        self.reason = reason
-        super().__init__(f"{self.path}: {reason}")
 
 
 class MachineOptionError(UrdfAccuracyError):
@@ -247,18 +251,13 @@ class TableRangeError(UrdfAccuracyError, ValueError):
         )
 
 
-class ResultFileError(UrdfAccuracyError):
+class ResultFileError(FileProblem):
     """A mapping result file (``urdf-accuracy map --out x.json``) that cannot be used.
 
     Attributes:
         path: The file.
         reason: What is wrong with it.
     """
-
-    def __init__(self, path: str, reason: str):
-        self.path = str(path)
-        self.reason = reason
-        super().__init__(f"{self.path}: {reason}")
 
 
 class ViewServerError(UrdfAccuracyError):
@@ -273,16 +272,13 @@ class ViewServerError(UrdfAccuracyError):
         super().__init__(f"cannot serve the view on 127.0.0.1:{port}: {reason}")
 
 
-class ViewOutputError(UrdfAccuracyError):
+class ViewOutputError(FileProblem):
     """The view's page cannot be written where asked (it would replace another file).
 
     Attributes:
         path: The file asked for.
+        reason: Why it cannot be written.
     """
-
-    def __init__(self, path: str, reason: str):
-        self.path = str(path)
-        super().__init__(f"{self.path}: {reason}")
 
 
 class MappingConfigError(UrdfAccuracyError, ValueError):
@@ -333,15 +329,10 @@ def _amount(value: float, unit: str) -> str:
     return f"{value:.6g} {unit}".rstrip()
 
 
-class OutputFileError(UrdfAccuracyError):
+class OutputFileError(FileProblem):
     """An output file that cannot or must not be written (checked before any work is done).
 
     Attributes:
         path: The file.
         reason: What is wrong.
     """
-
-    def __init__(self, path: str, reason: str):
-        self.path = str(path)
-        self.reason = reason
-        super().__init__(f"{self.path}: {reason}")
