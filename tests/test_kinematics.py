@@ -5,6 +5,7 @@ import warnings
 
 import numpy as np
 import pytest
+from _machines_helpers import finite_difference_jacobian
 from conftest import (
     ROBOTS,
     SHARED_URDF,
@@ -74,23 +75,13 @@ def _mimic_machine(tmp_path):
     return ua.load_machine(write_urdf(tmp_path, body))
 
 
-def _finite_differences(machine, q, h=1e-6):
-    n = len(machine.parameters)
-    fd = np.zeros((6, n))
-    for k in range(n):
-        e = np.zeros(n)
-        e[k] = h
-        fd[:, k] = (ua.error_twist(machine, e, q) - ua.error_twist(machine, -e, q)) / (2 * h)
-    return fd
-
-
 def _check_jacobian(machine, rng, poses=3):
     for pose in [machine.home_positions(), *machine.random_positions(rng, poses)]:
         q = machine.configuration(pose)
         J = ua.error_jacobian(machine, q)
         assert J.shape == (6, len(machine.parameters))
         np.testing.assert_allclose(
-            J, _finite_differences(machine, q), rtol=0, atol=1e-8 * max(1.0, np.abs(J).max())
+            J, finite_difference_jacobian(machine, q), rtol=0, atol=1e-8 * max(1.0, np.abs(J).max())
         )
 
 

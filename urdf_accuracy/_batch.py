@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._kinematics import _q, error_jacobian, measured_error_motions, tool_placement
+from ._kinematics import _q, jacobian_and_tool_position, measured_error_motions
 from ._machine import Machine
 
 
@@ -203,8 +203,7 @@ def tool_errors_exact(
     positions, angles = [], []
     for index, pose in enumerate(poses):
         q = _q(machine, pose)
-        J = error_jacobian(machine, q)
-        p = tool_placement(machine, q).translation
+        J, p = jacobian_and_tool_position(machine, q)
         known = measured_error_motions(machine, q)
         dp, angle = tool_errors_at_pose(machine, errors[index] if per_pose else errors, J, p, known)
         positions.append(dp)

@@ -319,10 +319,21 @@ def pose_jacobians(
     n = len(machine.parameters)
     Jp = np.empty((len(poses), 3, n))
     Jw = np.empty((len(poses), 3, n))
-    data = machine._data
     for i, pose in enumerate(poses):
-        J = error_jacobian(machine, pose)  # leaves the frame placements at the pose in data
-        p = data.oMf[machine.workpiece_frame_id].actInv(data.oMf[machine.tool_frame_id])
-        Jp[i] = tool_point_jacobian(J, np.asarray(p.translation))
+        J, p = jacobian_and_tool_position(machine, pose)
+        Jp[i] = tool_point_jacobian(J, p)
         Jw[i] = J[3:, :]
     return Jp, Jw
+
+
+def jacobian_and_tool_position(
+    machine: Machine, q: np.ndarray | Mapping[str, object] | None = None
+) -> tuple[np.ndarray, np.ndarray]:
+    """The error Jacobian (6, n) and the nominal tool point in workpiece coordinates (m, (3,)).
+
+    One forward pass for both (``error_jacobian`` then ``tool_placement`` would take two).
+    """
+    J = error_jacobian(machine, q)  # leaves the frame placements at q in machine._data
+    data = machine._data
+    T = data.oMf[machine.workpiece_frame_id].actInv(data.oMf[machine.tool_frame_id])
+    return J, np.asarray(T.translation).copy()

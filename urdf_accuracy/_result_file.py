@@ -23,7 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._kinematics import error_jacobian, tool_placement, tool_point_jacobian
+from ._kinematics import jacobian_and_tool_position, tool_point_jacobian
 from ._machine import Machine
 from .exceptions import ResultFileError
 
@@ -129,8 +129,8 @@ def worst_case_vertex(
     largest (Jp the tool-point Jacobian), and ``eps_k = sign(Jp_ik) t_k``.
     """
     config = machine.configuration(q)
-    J = error_jacobian(machine, config)
-    Jp = tool_point_jacobian(J, np.asarray(tool_placement(machine, config).translation))
+    J, p = jacobian_and_tool_position(machine, config)
+    Jp = tool_point_jacobian(J, p)
     worst = np.abs(Jp) @ tolerances
     row = Jp[int(np.argmax(worst))]
     signs = np.where(row < 0, -1.0, 1.0)

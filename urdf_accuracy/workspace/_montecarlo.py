@@ -10,9 +10,8 @@ import numpy as np
 
 from .._batch import tool_errors_at_pose
 from .._kinematics import (
-    error_jacobian,
+    jacobian_and_tool_position,
     measured_error_motions,
-    tool_placement,
     tool_point_jacobian,
 )
 from .._machine import Machine
@@ -175,8 +174,7 @@ def monte_carlo_check(
         else:
             draws = rng.normal(0.0, 1.0, (samples, t.size)) * sigma
         q = machine.configuration(pose)
-        J = error_jacobian(machine, q)
-        p = tool_placement(machine, q).translation
+        J, p = jacobian_and_tool_position(machine, q)
         dp, angles[index] = tool_errors_at_pose(
             machine, draws, J, p, measured_error_motions(machine, q)
         )
