@@ -73,6 +73,7 @@ class ExactFront:
         objectives: ``(cost, accuracy)`` of each design, shape (L, 2).
         slopes: ``dC*/dL`` at each level (cost units per m; NaN where unknown), shape (L,).
         fallbacks: Levels that SLSQP solved (the Newton method did not finish).
+        batched: Levels the batched Newton method solved (the others were solved alone).
     """
 
     levels: np.ndarray
@@ -80,6 +81,7 @@ class ExactFront:
     objectives: np.ndarray
     slopes: np.ndarray
     fallbacks: int = 0
+    batched: int = 0
 
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, ExactFront):
@@ -158,30 +160,46 @@ class ExactSolver:
         slope = None if pinned.any() else -float(mu[: self.n_position].sum())
         return LevelSolution(level, design, float(f.cost_model.cost(design)), mu, slope, "newton")
 
-    def front(self, n_levels: int) -> ExactFront:
-        """The exact front over n_levels levels, from the tightest design to the target.
+    def levels(self, n_levels: int) -> np.ndarray:
+        """The levels of the front (m, increasing): from the tightest design to the target.
 
-        The levels run from the accuracy at the tightest bounds to the smaller of the target
-        and the accuracy at the loosest bounds (beyond it every design is dominated by the
-        loosest), and are solved from the loosest down.
+        They run from the accuracy at the tightest bounds to the smaller of the target and the
+        accuracy at the loosest bounds (beyond it every design is dominated by the loosest).
         """
         f = self.formulation
         low = float(f.accuracy(f.anchor()))
         high = min(f.target, float(f.accuracy(f.upper)))
-        levels = np.array([low]) if high <= low else np.linspace(low, high, n_levels)
-        solutions: list[LevelSolution] = []
-        mu = None
-        for level in levels[::-1]:
-            solution = self.solve(float(level), mu)
-            solutions.append(solution)
-            if solution.method == "newton":
-                mu = solution.multipliers
-        solutions.reverse()
+        return np.array([low]) if high <= low else np.linspace(low, high, n_levels)
+
+    def front(self, n_levels: int, batched: bool = True) -> ExactFront:
+        """The exact front over n_levels :meth:`levels`.
+
+        Args:
+            n_levels: Levels of the front.
+            batched: All levels in one batched Newton method (:mod:`._exact_batch`); False:
+                one :meth:`solve` after the other from the loosest level down, each
+                warm-started from the last (the method before; the same designs to 1e-9).
+        """
+        f = self.formulation
+        levels = self.levels(n_levels)
+        if batched:
+            from ._exact_batch import solve_levels
+
+            solutions, batched = solve_levels(self, levels)
+        else:
+            solutions, batched = [], 0
+            mu = None
+            for level in levels[::-1]:
+                solution = self.solve(float(level), mu)
+                solutions.append(solution)
+                if solution.method == "newton":
+                    mu = solution.multipliers
+            solutions.reverse()
         designs = np.array([s.design for s in solutions])
         F, _ = f.evaluate(designs)
         slopes = np.array([np.nan if s.slope is None else s.slope for s in solutions])
         fallbacks = sum(s.method == "slsqp" for s in solutions)
-        return ExactFront(levels, designs, F, slopes, fallbacks)
+        return ExactFront(levels, designs, F, slopes, fallbacks, batched)
 
 
 def _newton(solver: ExactSolver, c: np.ndarray, mu: np.ndarray, pinned: np.ndarray):
