@@ -14,7 +14,6 @@ this module imports none of the stages and can be used by every one of them.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
 from collections.abc import Mapping
@@ -95,6 +94,8 @@ def machine_model(machine) -> dict[str, object]:
 def fingerprint(model: Mapping[str, object]) -> str:
     """The SHA-256 (hex) of a description's canonical JSON (sorted keys, no spaces)."""
     text = json.dumps(model, sort_keys=True, separators=(",", ":"), ensure_ascii=False)
+    import hashlib  # (here: only a command that writes a file needs it)
+
     return hashlib.sha256(text.encode("utf-8")).hexdigest()
 
 

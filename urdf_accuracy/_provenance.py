@@ -23,14 +23,11 @@ and the machine is given to :func:`record` where the writer knows it.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import os
-import shlex
 import sys
 import warnings
 from collections.abc import Mapping, Sequence
-from datetime import datetime, timezone
 from pathlib import Path
 
 from ._fingerprint import fingerprint, machine_model, model_difference
@@ -61,6 +58,8 @@ OUTPUT_OPTIONS = frozenset({"out", "plot", "csv", "html", "plot_3d", "plot3d", "
 RESERVED_KEYS = ("schema_version", "provenance", "generator")
 
 _CONTEXT: dict[str, object] = {}
+# (hashlib, shlex and datetime are imported where a record is made: a command that writes
+# nothing does not load them)
 
 
 def begin_command(argv: Sequence[str], args: object = None) -> None:
@@ -73,7 +72,7 @@ def begin_command(argv: Sequence[str], args: object = None) -> None:
             machine model may be used.
     """
     _CONTEXT.clear()
-    _CONTEXT["command"] = shlex.join(["urdf-accuracy", *argv])
+    _CONTEXT["argv"] = ["urdf-accuracy", *argv]
     values = {} if args is None else dict(vars(args))
     _CONTEXT["force"] = bool(values.get("force", False))
     inputs: list[str] = []
@@ -116,6 +115,8 @@ def one_line_comment(text: str) -> str:
 
 def sha256_file(path: str | os.PathLike) -> str:
     """The SHA-256 (hex) of a file's bytes."""
+    import hashlib
+
     digest = hashlib.sha256()
     with open(path, "rb") as handle:
         for block in iter(lambda: handle.read(1 << 20), b""):
@@ -157,8 +158,12 @@ def record(machine=None, inputs: Sequence[str | os.PathLike] = ()) -> dict[str, 
     Returns:
         The JSON-ready provenance (no None values, so that TOML holds it too).
     """
+    import shlex
+    from datetime import datetime, timezone
+
     machine = machine if machine is not None else _CONTEXT.get("machine")
-    command = _CONTEXT.get("command") or shlex.join([Path(sys.executable).name, *sys.argv])
+    argv = _CONTEXT.get("argv") or [Path(sys.executable).name, *sys.argv]
+    command = shlex.join(argv)  # type: ignore[arg-type]
     seen: dict[str, str] = {}
     given = [
         *(_CONTEXT.get("inputs") or []),

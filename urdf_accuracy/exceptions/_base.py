@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable
 
 
@@ -15,6 +14,8 @@ def _listing(values: Iterable[str], limit: int = 40) -> str:
 
 
 def _suggestion(name: str, valid: Iterable[str]) -> str:
+    import difflib  # (here: a refusal is rare, a start is every time)
+
     close = difflib.get_close_matches(name, list(valid), n=3, cutoff=0.6)
     return f" Did you mean {' or '.join(repr(c) for c in close)}?" if close else ""
 

@@ -7,7 +7,6 @@ joints and frames (:mod:`._pinmodel`). Neither yourdfpy nor Pinocchio is importe
 
 from __future__ import annotations
 
-import logging
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -60,6 +59,8 @@ def _with_mimics(text: str, urdf: object) -> str:
 
 def _object_text(source: object, kind: str, xacro_args) -> tuple[None, str, str]:
     if kind == "yourdfpy":
+        import logging
+
         name = getattr(getattr(source, "robot", None), "name", "")
         label = f"yourdfpy.URDF {name!r}"
         quiet = logging.getLogger("yourdfpy")  # its filename handler logs unresolved meshes

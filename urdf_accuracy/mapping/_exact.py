@@ -12,9 +12,11 @@ and the dual ``q(mu) = sum_k [a_k exp(-t_k / b_k) + g_k t_k] - mu . c`` has the 
 ``A t(mu) - c`` and the Hessian ``-A diag(dt/dg) A^T``. :class:`ExactSolver` maximises q by a
 projected Newton method on the rows that carry a multiplier or are violated (a few dozen of
 the thousands), with a backtracking line search; its stopping test is the duality gap
-``C(t) - q(mu) = -mu . (A t - c)`` and the largest violation, both relative 1e-10. The sweep
-runs from the loosest level to the tightest, each level warm-started from the multipliers of
-the last, so that the active rows are carried from level to level. The multipliers give the
+``C(t) - q(mu) = -mu . (A t - c)`` and the largest violation, both relative 1e-10. The front's
+levels are solved together, in one batched Newton method (:mod:`._exact_batch`: the same
+steps for every level at once; docs/benchmarks.md has its time beside the sweep's); the sweep
+before it, from the loosest level to the tightest, each level warm-started from the
+multipliers of the last, is ``front(..., batched=False)``. The multipliers give the
 slope of the exact front: ``dC*/dL = -sum of the position rows' multipliers`` (cost units per
 m).
 
@@ -31,36 +33,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ._exact_level import _ADD, _INNER_ITERATIONS, _TOLERANCE, MAX_ITERATIONS, LevelSolution
+
 if TYPE_CHECKING:
     from ._tolerance import ToleranceFormulation
-
-#: Newton iterations of one level at most (over every working set), and of one working set.
-MAX_ITERATIONS = 400
-_INNER_ITERATIONS = 100
-_TOLERANCE = 1e-10
-
-
-@dataclass(frozen=True, eq=False)
-class LevelSolution:
-    """The cheapest design at one accuracy level.
-
-    Attributes:
-        level: The position accuracy level L (m).
-        design: The tolerances, shape (N,), SI.
-        cost: Its cost.
-        multipliers: The rows' multipliers (cost units per m, or per rad for the orientation
-            rows), position rows then orientation rows of the formulation, shape (R,).
-        slope: ``dC*/dL`` at the level (cost units per m, <= 0); None where the level pins
-            tolerances (the tightest) or SLSQP solved it.
-        method: ``"newton"``, ``"slsqp"`` or ``"bounds"`` (no row constrains the design).
-    """
-
-    level: float
-    design: np.ndarray
-    cost: float
-    multipliers: np.ndarray
-    slope: float | None
-    method: str
 
 
 @dataclass(frozen=True, eq=False)
@@ -231,17 +207,15 @@ def _newton(solver: ExactSolver, c: np.ndarray, mu: np.ndarray, pinned: np.ndarr
             out[k] = _feasible(t, lo, A, live)
             return out, np.where(live, m / scale, 0.0)
         worst = violated[np.argsort(-r[violated])][:_ADD]
-        working = np.union1d(working[m[working] > 0], worst)
+        member = np.zeros(len(r), dtype=bool)  # the union (np.union1d imports numpy.ma)
+        member[working[m[working] > 0]] = member[worst] = True
+        working = np.flatnonzero(member)
         used = dual.maximise(A[working], m, working)
         if used is None:
             return None
         solver.damping = dual.damping
         iterations += used
     return None
-
-
-#: Violated rows added to the working set per outer step.
-_ADD = 4
 
 
 class _Dual:

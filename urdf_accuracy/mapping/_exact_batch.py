@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ._exact import _ADD, _INNER_ITERATIONS, MAX_ITERATIONS, LevelSolution
+from ._exact_level import _ADD, _INNER_ITERATIONS, MAX_ITERATIONS, LevelSolution
 
 if TYPE_CHECKING:
     from ._exact import ExactSolver
@@ -83,7 +83,10 @@ def _in_stages(solver: ExactSolver, C: np.ndarray) -> list[tuple | None]:
     it (a start only: every level is then solved to the full tolerance).
     """
     n_levels = len(C)
-    coarse = np.unique(np.r_[np.arange(0, n_levels, STRIDE), n_levels - 1])
+    # (masks rather than np.unique and the set functions: these import numpy.ma, 40 ms)
+    first_stage = np.zeros(n_levels, dtype=bool)
+    first_stage[::STRIDE] = first_stage[-1] = True
+    coarse = np.flatnonzero(first_stage)
     if len(coarse) == n_levels:
         return _batched_newton(solver, C)
     results: list[tuple | None] = [None] * n_levels
@@ -91,7 +94,7 @@ def _in_stages(solver: ExactSolver, C: np.ndarray) -> list[tuple | None]:
     solved = [i for i, result in zip(coarse, first, strict=True) if result is not None]
     for i, result in zip(coarse, first, strict=True):
         results[i] = result
-    rest = np.setdiff1d(np.arange(n_levels), coarse)
+    rest = np.flatnonzero(~first_stage)
     if not solved:
         second = _batched_newton(solver, C[rest])
     else:
@@ -144,13 +147,15 @@ def _batched_newton(
         worst = np.argsort(-np.where(violated[active], r[active], -np.inf), axis=1)[:, :_ADD]
         new = worst[np.take_along_axis(violated[active], worst, axis=1)]
         keep = (M[active] > 0).any(axis=0)
-        union = np.union1d(W[keep], new)
+        member = np.zeros(R.shape[0], dtype=bool)
+        member[W[keep]] = member[new] = True
+        union = np.flatnonzero(member)
         M = _reindex(M, W, union)
         W = union
         used = dual.maximise(R[W], C[:, W], M, damping, active)
         iterations += np.where(active, used, 0)
         active &= (used > 0) & (iterations < MAX_ITERATIONS)
-    solver.damping = float(np.median(damping))
+    solver.damping = float(np.sort(damping)[n_levels // 2])  # the median's
     return results
 
 
