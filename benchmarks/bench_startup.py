@@ -2,6 +2,19 @@
 
     python benchmarks/bench_startup.py            # start-up figures (median of 7 runs)
     python benchmarks/bench_startup.py --suite    # and the whole test suite, once
+    python benchmarks/bench_startup.py --map      # map's whole process, previous beside new
+
+``--map`` times ``urdf-accuracy map robots/vmc_3axis.urdf --target 20um`` (the defaults) as
+a user runs it, for the package at ``--previous`` (a commit, default the one before issue
+18's start-up work; extracted with ``git archive``) beside this tree, each from a copy of
+the package put first on PYTHONPATH: once without ``.pyc`` files (this environment sets
+PYTHONDONTWRITEBYTECODE, so every run compiles the package's sources) and once after
+``python -m compileall`` (as a normal install has them). It prints wall and CPU seconds
+(user + system of the child, median of ``--map-runs``), the split inside the process (CPU:
+imports, the formulation's setup, NSGA-II, the exact reference, the rest), the
+``python -X importtime`` totals of ``import urdf_accuracy.cli._map`` and the exact reference
+alone, the frozen previous solver (``_previous_exact.py``, one level after the other)
+beside the batched one, in one process.
 
 Each command runs in a fresh interpreter (as a user runs it), so every figure includes
 Python's own start-up, which the first row measures alone. The targets are those the project
@@ -22,6 +35,8 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 PY = sys.executable
+#: The commit before issue 18's start-up work (the previous figures of ``--map``).
+PREVIOUS = "6355228"
 
 
 def cli(*args: str) -> list[str]:
@@ -58,7 +73,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--suite", action="store_true", help="also time the whole test suite")
     parser.add_argument("--runs", type=int, default=7)
+    parser.add_argument(
+        "--map", action="store_true", help="map's whole process, previous beside new"
+    )
+    parser.add_argument("--map-only", action="store_true", help="only the --map figures")
+    parser.add_argument("--map-runs", type=int, default=3)
+    parser.add_argument("--previous", default=PREVIOUS, help=f"commit (default {PREVIOUS})")
     args = parser.parse_args()
+    if args.map or args.map_only:
+        from _bench_map_process import map_figures
+
+        map_figures(REPO, args.previous, args.map_runs)
+        if args.map_only:
+            return
     print(f"Python {sys.version.split()[0]}, {os.cpu_count()} cores; median of {args.runs} runs")
     print(f"{'command':<45} {'wall (s)':>9} {'- bare (s)':>11}  target")
     bare = None
