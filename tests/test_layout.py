@@ -232,11 +232,22 @@ HEAVY = ("numpy", "pinocchio", "scipy", "pymoo", "matplotlib", "meshcat", "yourd
             "'--errors', 'robots/vmc_3axis_errors.toml'])",
             ("yourdfpy", "trimesh", "meshcat"),
         ),
+        # the tolerance formulation's map: none of the catalogue's API, enumeration and
+        # bill of parts, nor the reader of result files (mapping's names load on first use)
         (
             "import urdf_accuracy.cli as c; c.main(['map', 'robots/vmc_3axis.urdf', "
             "'--target', '20um', '--pop', '16', '--gen', '3'])",
-            ("yourdfpy", "trimesh", "meshcat"),
+            (
+                "yourdfpy",
+                "trimesh",
+                "meshcat",
+                "urdf_accuracy.mapping._catalogue_api",
+                "urdf_accuracy.mapping._catalogue_exact",
+                "urdf_accuracy.mapping._catalogue_result",
+                "urdf_accuracy.mapping._result_file",
+            ),
         ),
+        ("import urdf_accuracy.mapping", HEAVY),
     ],
 )
 def test_start_up_imports_only_what_is_used(code, absent):
@@ -254,3 +265,14 @@ def test_public_face():
     assert all(not n.endswith(("Error", "Warning")) or n == "UrdfAccuracyError" for n in ua.__all__)
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         _ = ua.nope
+
+
+def test_the_mapping_packages_names_load_on_first_use():
+    import urdf_accuracy.mapping as mapping
+
+    assert sorted(mapping.__all__) == sorted(mapping._NAMES) == mapping.__dir__()
+    for name in mapping.__all__:
+        value = getattr(mapping, name)
+        assert value is not None and value is getattr(mapping, name)
+    with pytest.raises(AttributeError, match="no attribute 'nope'"):
+        _ = mapping.nope
