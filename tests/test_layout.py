@@ -276,3 +276,16 @@ def test_the_mapping_packages_names_load_on_first_use():
         assert value is not None and value is getattr(mapping, name)
     with pytest.raises(AttributeError, match="no attribute 'nope'"):
         _ = mapping.nope
+
+
+def test_a_run_builds_the_parser_of_its_subcommand_only():
+    import argparse
+
+    from urdf_accuracy.cli import COMMANDS, build_parser
+
+    def choices(parser: argparse.ArgumentParser) -> set[str]:
+        action = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+        return set(action.choices)
+
+    assert choices(build_parser({"info"})) == {"info"}
+    assert choices(build_parser(set())) == set(COMMANDS)  # --help lists every subcommand

@@ -60,7 +60,9 @@ def build_parser(commands: Collection[str] | None = None) -> argparse.ArgumentPa
 
     Args:
         commands: The subcommands whose full parsers are built (their modules imported); the
-            others are listed with their help only. None: every subcommand in full.
+            others are left out, or listed with their help only where no subcommand is
+            given (the empty set: ``--help``, ``--version``, a name that is none). None:
+            every subcommand in full.
     """
     parser = _Parser(
         prog="urdf-accuracy",
@@ -72,7 +74,7 @@ def build_parser(commands: Collection[str] | None = None) -> argparse.ArgumentPa
     for name, (module, help_text) in COMMANDS.items():
         if commands is None or name in commands:
             importlib.import_module(f".{module}", __name__).register(subparsers)
-        else:
+        elif not commands:  # (a parser costs 1-2 ms: none that the run does not show)
             subparsers.add_parser(name, help=help_text)
     return parser
 
