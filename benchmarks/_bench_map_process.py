@@ -104,18 +104,16 @@ def _script() -> list[str]:
     return [script] if script else [sys.executable, "-m", "urdf_accuracy"]
 
 
-def whole_process(repo: Path, path: Path, runs: int) -> tuple[float, float]:
-    """Median wall and CPU seconds (user + system) of the command, output discarded."""
-    walls, cpus = [], []  # (the console script puts its own folder first, not the cwd)
-    for _ in range(runs):
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
-        start = time.perf_counter()
-        subprocess.run([*_script(), *ARGS], cwd=repo, env=_env(path), check=True,
-                       stdout=subprocess.DEVNULL)  # fmt: skip
-        walls.append(time.perf_counter() - start)
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
-        cpus.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
-    return statistics.median(walls), statistics.median(cpus)
+def whole_process(repo: Path, path: Path) -> tuple[float, float]:
+    """Wall and CPU seconds (user + system) of one run of the command, output discarded."""
+    # (the console script puts its own folder first on sys.path, not the working folder)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    start = time.perf_counter()
+    subprocess.run([*_script(), *ARGS], cwd=repo, env=_env(path), check=True,
+                   stdout=subprocess.DEVNULL)  # fmt: skip
+    wall = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return wall, after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
 
 
 def split(repo: Path, path: Path) -> dict[str, float]:
@@ -162,28 +160,37 @@ def map_figures(repo: Path, previous: str, runs: int) -> None:
             for compiled in (False, True):
                 where = Path(tmp) / f"{'prev' if commit else 'new'}-{int(compiled)}"
                 copies[label, compiled] = package_copy(repo, where, commit, compiled)
+        # the copies' runs interleaved, so that a change of the load weighs on all of them
+        timings: dict[tuple[str, bool], list[tuple[float, float]]] = {k: [] for k in copies}
+        splits: dict[str, list[dict[str, float]]] = {k[0]: [] for k in copies}
+        imports: dict[str, list[dict[str, float]]] = {k[0]: [] for k in copies}
+        for _ in range(runs):
+            for (label, compiled), path in copies.items():
+                timings[label, compiled].append(whole_process(repo, path))
+                if compiled:
+                    splits[label].append(split(repo, path))
+                    imports[label].append(import_totals(repo, path))
         print(f"{'package':<22} {'.pyc':<5} {'wall (s)':>9} {'CPU (s)':>8}")
-        for (label, compiled), path in copies.items():
-            wall, cpu = whole_process(repo, path, runs)
+        for (label, compiled), values in timings.items():
+            wall = statistics.median(v[0] for v in values)
+            cpu = statistics.median(v[1] for v in values)
             print(f"{label:<22} {'yes' if compiled else 'no':<5} {wall:9.2f} {cpu:8.2f}")
-        print("\nin-process split, CPU seconds (with .pyc):")
+        print("\nin-process split, CPU seconds (with .pyc; each the least of the runs):")
         print(f"{'package':<22} {'imports':>8} {'setup':>6} {'NSGA-II':>8} {'reference':>9} "
               f"{'rest':>6} {'modules':>8}")  # fmt: skip
-        for (label, compiled), path in copies.items():
-            if compiled:
-                s = split(repo, path)
-                rest = s["main"] - s["setup"] - s["nsga"] - s["reference"]
-                print(f"{label:<22} {s['imports']:8.3f} {s['setup']:6.3f} {s['nsga']:8.3f} "
-                      f"{s['reference']:9.3f} {rest:6.3f} {s['modules']:8d}")  # fmt: skip
-        print("\npython -X importtime -c 'import urdf_accuracy.cli._map' (ms, with .pyc):")
+        for label, values in splits.items():
+            s = {k: min(v[k] for v in values) for k in values[0]}
+            rest = min(v["main"] - v["setup"] - v["nsga"] - v["reference"] for v in values)
+            print(f"{label:<22} {s['imports']:8.3f} {s['setup']:6.3f} {s['nsga']:8.3f} "
+                  f"{s['reference']:9.3f} {rest:6.3f} {int(s['modules']):8d}")  # fmt: skip
+        print("\npython -X importtime -c 'import urdf_accuracy.cli._map' (ms, with .pyc; least):")
         print(
             f"{'package':<22} {'ours':>6} {'numpy+pin':>9} {'other':>6} {'total':>6} {'modules':>8}"
         )
-        for (label, compiled), path in copies.items():
-            if compiled:
-                t = import_totals(repo, path)
-                print(f"{label:<22} {t['urdf_accuracy']:6.0f} {t['numpy + pinocchio']:9.0f} "
-                      f"{t['other']:6.0f} {t['total']:6.0f} {t['modules']:8d}")  # fmt: skip
+        for label, values in imports.items():
+            t = {k: min(v[k] for v in values) for k in values[0]}
+            print(f"{label:<22} {t['urdf_accuracy']:6.0f} {t['numpy + pinocchio']:9.0f} "
+                  f"{t['other']:6.0f} {t['total']:6.0f} {int(t['modules']):8d}")  # fmt: skip
     bench = str(Path(__file__).resolve().parent)
     out = subprocess.run([sys.executable, "-c", REFERENCE.format(bench=bench)], cwd=repo,
                          env=_env(repo), check=True, capture_output=True, text=True).stdout  # fmt: skip
