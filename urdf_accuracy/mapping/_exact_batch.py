@@ -7,9 +7,10 @@ solve for all the levels still running. Per level the steps are those of
 :meth:`._exact._Dual.maximise` (projected Newton with a Levenberg-Marquardt damping and a
 backtracking line search), the cuts those of :func:`._exact._newton`, so a level converges to
 the same optimum as when solved alone; the stopping test is the same (duality gap and largest
-violation, relative 1e-10). A level the batch cannot take (tolerances pinned at their lower
-bounds, a row without room, no constraint at all) or does not finish is solved alone by
-:meth:`._exact.ExactSolver.solve`, warm-started from its neighbour's multipliers.
+violation), tightened from 1e-10 to 1e-12 relative (:data:`_TOLERANCE`). A level the batch
+cannot take (tolerances pinned at their lower bounds, a row without room, no constraint at
+all) or does not finish is solved alone by :meth:`._exact.ExactSolver.solve`, warm-started
+from its neighbour's multipliers.
 """
 
 from __future__ import annotations
@@ -68,8 +69,9 @@ def solve_levels(solver: ExactSolver, levels: np.ndarray) -> tuple[list[LevelSol
 
 
 #: The stopping test's tolerance (relative): tighter than a level's alone (1e-10), so that
-#: the levels, started cold or from interpolated multipliers, end within 1e-9 of the designs
-#: the sweep warm-started level by level reaches.
+#: the levels, started cold or from interpolated multipliers, end within 1e-9 of the converged
+#: optimum (at 1e-10 a level started cold stopped up to 1e-8 away from it in a tolerance the
+#: cost hardly depends on; the sweep, warm-started from the level beside, a few 1e-9).
 _TOLERANCE = 1e-12
 #: Every STRIDE-th level is solved first, from no multipliers; the others start from theirs.
 STRIDE = 16
