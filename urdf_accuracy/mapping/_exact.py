@@ -154,16 +154,18 @@ class ExactSolver:
             n_levels: Levels of the front.
             batched: All levels in one batched Newton method (:mod:`._exact_batch`); False:
                 one :meth:`solve` after the other from the loosest level down, each
-                warm-started from the last (the method before; the same designs to 1e-9).
+                warm-started from the last (the method before: the same costs to 1e-9; its
+                designs stop up to 1e-7 of themselves from the optimum in a tolerance the
+                cost hardly depends on, the batch's within 1e-9).
         """
         f = self.formulation
         levels = self.levels(n_levels)
         if batched:
             from ._exact_batch import solve_levels
 
-            solutions, batched = solve_levels(self, levels)
+            solutions, n_batched = solve_levels(self, levels)
         else:
-            solutions, batched = [], 0
+            solutions, n_batched = [], 0
             mu = None
             for level in levels[::-1]:
                 solution = self.solve(float(level), mu)
@@ -175,7 +177,7 @@ class ExactSolver:
         F, _ = f.evaluate(designs)
         slopes = np.array([np.nan if s.slope is None else s.slope for s in solutions])
         fallbacks = sum(s.method == "slsqp" for s in solutions)
-        return ExactFront(levels, designs, F, slopes, fallbacks, batched)
+        return ExactFront(levels, designs, F, slopes, fallbacks, n_batched)
 
 
 def _newton(solver: ExactSolver, c: np.ndarray, mu: np.ndarray, pinned: np.ndarray):
