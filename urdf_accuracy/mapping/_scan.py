@@ -11,6 +11,16 @@ maximum of those is the exact maximum (every other row is provably below it). So
 answer is the double-precision maximum over every row, as ``(T @ rows.T).max(axis=1)``
 gives it up to its own rounding.
 
+The single-precision product runs over fewer columns than the rows have: columns that are
+multiples of one another (``rows[:, k] = c_k rows[:, j]`` at every row, as the location
+errors of the units along one axis are, within :data:`SAME_COLUMN` of the column's largest
+entry) are one column of the product, whose tolerance is ``sum_k c_k t_k``. A row's value
+changes by at most ``SAME_COLUMN sum_k max_r rows[r, k] t_k``, which is at most N
+:data:`SAME_COLUMN` times the design's maximum (each term is at most the value of the row
+where its column is largest): far inside :data:`SINGLE_ERROR`, so the near rows, evaluated
+again with every column in double, are still every row that can be the maximum. On
+head_table_5axis at 10,000 poses the 44 columns are 24.
+
 :meth:`RowScan.scan` also returns every row above a threshold (each design its own): the
 check of the active-set repair (:mod:`._loosen`).
 """
@@ -21,6 +31,12 @@ import numpy as np
 
 #: Relative margin of the single-precision values (their error is below N * 6e-8 + 1e-7).
 SINGLE_ERROR = 1e-4
+#: Difference of two columns' entries (one a multiple of the other), relative to the
+#: column's largest entry, below which the product takes them as one column.
+SAME_COLUMN = 1e-9
+#: Single-precision maxima below which a design is evaluated in double directly (the
+#: product's values would be near the smallest normal single-precision number).
+TINY = 1e-30
 #: Rows up to which every value is taken in double directly.
 DIRECT_ROWS = 2048
 #: Designs x rows of one single-precision product at most (memory: 4 bytes each).
@@ -31,7 +47,7 @@ FOUND = 16
 
 
 class RowScan:
-    """Rows, with their single-precision copy for :meth:`scan`.
+    """Rows, with their single-precision copy over merged columns for :meth:`scan`.
 
     Args:
         matrix: The rows, shape (R, N), entries >= 0.
@@ -39,8 +55,12 @@ class RowScan:
 
     def __init__(self, matrix: np.ndarray):
         self.matrix = np.asarray(matrix, dtype=float)
-        #: The rows in single precision, transposed, shape (N, R).
-        self.single = np.ascontiguousarray(self.matrix.T, dtype=np.float32)
+        #: Each column's share of the product's columns, shape (N, C): ``T @ merge`` is the
+        #: designs in the product's columns.
+        self.merge = merged_columns(self.matrix)
+        lead = np.argmax(self.merge != 0, axis=0)  # a column of each merged group
+        #: The rows in single precision over the merged columns, transposed, shape (C, R).
+        self.single = np.ascontiguousarray(self.matrix[:, lead].T, dtype=np.float32)
 
     def __len__(self) -> int:
         return len(self.matrix)
@@ -66,36 +86,53 @@ class RowScan:
         if pop == 0 or n_rows == 0:
             return np.zeros(pop), empty, empty
         if n_rows <= DIRECT_ROWS:  # few rows: every value in double, directly
-            values = T @ self.matrix.T
-            if threshold is None:
-                return values.max(axis=1), empty, empty
-            p, r = np.nonzero(_largest(values, values > threshold[:, None]))
-            return values.max(axis=1), p, r
+            return _direct(T, self.matrix, threshold)
         step = max(1, CHUNK // n_rows)
         worst = np.empty(pop)
         designs, rows = [], []
         for start in range(0, pop, step):
             part = T[start : start + step]
-            values = part.astype(np.float32) @ self.single  # (p, R), single precision
-            top = values.max(axis=1) * np.float32(1.0 - SINGLE_ERROR)
-            if threshold is None:
-                near = values >= top[:, None]
-            else:  # the rows near the maximum, and the largest above the threshold
-                limit = (threshold[start : start + step] * (1.0 - SINGLE_ERROR)).astype(top.dtype)
-                near = values >= np.minimum(top, limit)[:, None]
-                near = _largest(values, near, top)
-            p, r = np.nonzero(near)
-            exact = np.einsum("qn,qn->q", part[p], self.matrix[r])  # double, near rows only
-            best = np.full(len(part), -np.inf)
-            np.maximum.at(best, p, exact)
-            worst[start : start + step] = best
-            if threshold is not None:
-                above = exact > threshold[start + p]
-                designs.append(start + p[above])
-                rows.append(r[above])
+            limit = None if threshold is None else threshold[start : start + step]
+            value, p, r = self._part(part, limit)
+            worst[start : start + step] = value
+            designs.append(start + p)
+            rows.append(r)
         if threshold is None:
             return worst, empty, empty
         return worst, np.concatenate(designs), np.concatenate(rows)
+
+    def _part(
+        self, part: np.ndarray, threshold: np.ndarray | None
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`scan` of designs whose (designs, rows) product fits :data:`CHUNK`."""
+        n_rows = len(self.matrix)
+        values = (part @ self.merge).astype(np.float32) @ self.single  # (p, R), single
+        top = values.max(axis=1)
+        cut = top * np.float32(1.0 - SINGLE_ERROR)  # the rows near the maximum
+        if threshold is not None:  # and those that may be above the threshold
+            cut = np.minimum(cut, (threshold * (1.0 - SINGLE_ERROR)).astype(np.float32))
+        tiny = top < TINY
+        cut[tiny] = np.inf  # these designs: every row in double below
+        flat = np.flatnonzero(values >= cut[:, None])  # row-major: by design, then row
+        p, r = np.divmod(flat, n_rows)
+        counts = np.bincount(p, minlength=len(part))
+        if threshold is not None and np.any(counts > FOUND):  # the largest of many
+            keep = _largest(p, values.ravel()[flat], counts, top * np.float32(1.0 - SINGLE_ERROR))
+            p, r = p[keep], r[keep]
+        exact = np.einsum("qn,qn->q", part[p], self.matrix[r])  # double, near rows only
+        best = np.full(len(part), -np.inf)
+        np.maximum.at(best, p, exact)
+        out_p, out_r = p, r
+        if np.any(tiny):
+            small = np.flatnonzero(tiny)
+            limit = None if threshold is None else threshold[small]
+            best[small], q, s = _direct(part[small], self.matrix, limit)
+            out_p, out_r = np.concatenate([p, small[q]]), np.concatenate([r, s])
+            exact = np.concatenate([exact, np.einsum("qn,qn->q", part[small[q]], self.matrix[s])])
+        if threshold is None:
+            return best, out_p[:0], out_r[:0]
+        above = exact > threshold[out_p]
+        return best, out_p[above], out_r[above]
 
     def worst(self, T: np.ndarray) -> np.ndarray:
         """``max_r rows[r] . t`` of designs T (shape (..., N)) -> shape (...)."""
@@ -104,16 +141,82 @@ class RowScan:
         return self.scan(flat)[0].reshape(T.shape[:-1])
 
 
-def _largest(values: np.ndarray, mask: np.ndarray, top: np.ndarray | None = None) -> np.ndarray:
-    """``mask`` with at most :data:`FOUND` entries per row left, those of largest value.
+def merged_columns(matrix: np.ndarray) -> np.ndarray:
+    """Columns that are multiples of one another merged into one, shape (N, C).
 
-    Entries at least ``top`` (per row, where given) stay besides.
+    Column k joins the group of an earlier column j when ``matrix[:, k] = c matrix[:, j]``
+    within :data:`SAME_COLUMN` times the largest entry of column k, at every row (c: the
+    ratio of the two largest entries); its entry in the group's column is c. A column of
+    zeros is in no group (its row of the result is zero).
+
+    Args:
+        matrix: Rows, shape (R, N), entries >= 0.
+
+    Returns:
+        The merge, shape (N, C): entry (k, g) is column k's multiple of group g's first column.
     """
-    many = np.flatnonzero(np.count_nonzero(mask, axis=1) > FOUND)
-    if len(many):
-        part = values[many]
-        largest = np.argpartition(part, -FOUND, axis=1)[:, -FOUND:]
-        keep = np.zeros(part.shape, bool) if top is None else part >= top[many][:, None]
-        keep[np.arange(len(many))[:, None], largest] = True
-        mask[many] &= keep
-    return mask
+    n_cols = matrix.shape[1]
+    scale = matrix.max(axis=0, initial=0.0)
+    unit = matrix / np.where(scale > 0, scale, 1.0)  # each column with its largest entry 1
+    key = np.round(unit.mean(axis=0), 6)  # candidates: the same mean of the scaled column
+    groups: list[list[int]] = []
+    leads: dict[float, list[int]] = {}
+    for k in np.flatnonzero(scale > 0):
+        for g in leads.setdefault(float(key[k]), []):
+            j = groups[g][0]
+            c = scale[k] / scale[j]
+            if np.all(np.abs(matrix[:, k] - c * matrix[:, j]) <= SAME_COLUMN * scale[k]):
+                groups[g].append(int(k))
+                break
+        else:
+            leads[float(key[k])].append(len(groups))
+            groups.append([int(k)])
+    merge = np.zeros((n_cols, len(groups)))
+    for g, members in enumerate(groups):
+        merge[members, g] = scale[members] / scale[members[0]]
+    return merge
+
+
+def _direct(
+    T: np.ndarray, matrix: np.ndarray, threshold: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:meth:`RowScan.scan` with every value in double (few rows or tiny designs)."""
+    values = T @ matrix.T
+    worst = values.max(axis=1, initial=-np.inf)
+    if threshold is None:
+        empty = np.zeros(0, dtype=np.intp)
+        return worst, empty, empty
+    flat = np.flatnonzero(values > threshold[:, None])
+    p, r = np.divmod(flat, matrix.shape[0])
+    counts = np.bincount(p, minlength=len(T))
+    if np.any(counts > FOUND):
+        keep = _largest(p, values.ravel()[flat], counts, None)
+        p, r = p[keep], r[keep]
+    return worst, p, r
+
+
+def _largest(
+    p: np.ndarray, value: np.ndarray, counts: np.ndarray, top: np.ndarray | None
+) -> np.ndarray:
+    """Which pairs to keep: at most :data:`FOUND` per design, those of largest value.
+
+    Args:
+        p: The design of each pair, shape (K,), non-decreasing.
+        value: The value of each pair, shape (K,).
+        counts: The pairs of each design, shape (pop,).
+        top: Per design, values at least this stay besides (the rows near its maximum), or
+            None.
+
+    Returns:
+        A mask of the pairs kept, shape (K,).
+    """
+    keep = counts[p] <= FOUND
+    many = np.flatnonzero(~keep)
+    order = many[np.lexsort((-value[many], p[many]))]  # by design, largest first
+    design = p[order]
+    starts = np.flatnonzero(np.r_[True, design[1:] != design[:-1]]) if len(order) else many
+    rank = np.arange(len(order)) - np.repeat(starts, np.diff(np.r_[starts, len(order)]))
+    keep[order[rank < FOUND]] = True
+    if top is not None:
+        keep |= value >= top[p]
+    return keep
