@@ -21,6 +21,13 @@ corners:
   against the shipped one;
 * the whole process of the command line, ``urdf-accuracy map ROBOT --target 20um --poses
   N``, under ``/usr/bin/time -v`` (wall time and peak memory).
+
+``--scan`` (:func:`scan_main`): the rotary machines (head_table_5axis, table_table_5axis) at
+the same defaults, the previous scan and check (``_previous_scan.py``: single precision over
+every column, the near rows by ``np.nonzero`` of the (population, rows) mask) beside the
+shipped one, on the same rows, each in a fresh process: CPU seconds of the setup, of the
+whole ``map_accuracy`` and of the scans in it, wall seconds, the hypervolume ratio and the
+peak resident memory.
 """
 
 from __future__ import annotations
@@ -94,16 +101,89 @@ def cli(robot: Path, poses: int) -> tuple[float, float]:
     return wall, (int(found.group(1)) / 1024 if found else float("nan"))
 
 
+SCAN_MACHINES = ["head_table_5axis", "table_table_5axis"]
+
+SCAN_CHILD = r"""
+import json, resource, sys, time
+sys.path.insert(0, {bench!r})
+from urdf_accuracy import load_machine
+from urdf_accuracy.mapping import ToleranceFormulation, _scan, map_accuracy
+import _previous_scan
+
+machine = load_machine({robot!r})
+cls = _previous_scan.PreviousScanTolerance if {previous!r} else ToleranceFormulation
+spent = [0.0]
+for owner in (_previous_scan.RowScan, _scan.RowScan):  # CPU time inside the scans
+    def timed(self, *args, _scan=owner.scan, **kwargs):
+        start = time.process_time()
+        try:
+            return _scan(self, *args, **kwargs)
+        finally:
+            spent[0] += time.process_time() - start
+    owner.scan = timed
+wall, cpu = time.perf_counter(), time.process_time()
+f = cls.from_options(machine, {{"poses": {poses}, "target": "20um"}})
+setup = time.process_time() - cpu
+result = map_accuracy(machine, f)
+print(json.dumps({{
+    "rows": len(f.position_rows), "setup": setup, "map_cpu": time.process_time() - cpu - setup,
+    "scan_cpu": spent[0], "wall": time.perf_counter() - wall, "hv": result.hypervolume_ratio,
+    "rss_mib": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+}}))
+"""
+
+
+def scan_child(robot: Path, poses: int, previous: bool) -> dict:
+    """One mapping in a fresh process, with the previous scan or the shipped one."""
+    code = SCAN_CHILD.format(
+        bench=str(REPO / "benchmarks"), robot=str(robot), poses=poses, previous=previous
+    )
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=REPO
+    )
+    if out.returncode:
+        raise SystemExit(out.stderr.strip().splitlines()[-1])
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def scan_main(machines: list[str], sizes: list[int], previous: bool) -> None:
+    """The rotary machines: the previous scan and check beside the shipped ones."""
+    print("case                         | method   | rows   | setup CPU | map CPU (scans) "
+          "| wall    | HV     | peak RSS")  # fmt: skip
+    for name in machines:
+        robot = REPO / "robots" / f"{name}.urdf"
+        for poses in sizes:
+            runs = {"new": scan_child(robot, poses, False)}
+            if previous:
+                runs["previous"] = scan_child(robot, poses, True)
+            for method in ("previous", "new"):
+                if method in runs:
+                    r = runs[method]
+                    print(f"{name:18s} {poses:6d} p | {method:8s} | {r['rows']:6d} | "
+                          f"{r['setup']:7.1f} s | {r['map_cpu']:6.1f} s ({r['scan_cpu']:5.1f} s) | "
+                          f"{r['wall']:5.1f} s | {r['hv']:.4f} | {r['rss_mib']:5.0f} MiB")  # fmt: skip
+            if "previous" in runs:
+                p, n = runs["previous"], runs["new"]
+                print(f"{'':27s}  | ratio    | scans {p['scan_cpu'] / n['scan_cpu']:.2f}x less CPU, "
+                      f"map {p['map_cpu'] / n['map_cpu']:.2f}x, wall {p['wall'] / n['wall']:.2f}x")  # fmt: skip
+            sys.stdout.flush()
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--poses", type=int, action="append", help="random poses (repeatable)")
     parser.add_argument("--machine", action="append", choices=MACHINES)
     parser.add_argument("--no-previous", action="store_true", help="the new method only")
     parser.add_argument("--no-cli", action="store_true", help="skip the whole-process runs")
+    parser.add_argument("--scan", action="store_true", help="the rotary machines' scan")
+    parser.add_argument("--scan-machine", action="append", choices=SCAN_MACHINES)
     args = parser.parse_args(argv)
     sizes = args.poses or [1000, 10000]
     print(f"bench_dense: {platform.processor() or platform.machine()}, {os.cpu_count()} cores, "
           f"Python {platform.python_version()} (machine loaded: 8 helpers share 2 cores)")  # fmt: skip
+    if args.scan:
+        return scan_main(args.scan_machine or SCAN_MACHINES, sizes, not args.no_previous)
     print("case                        | method   | rows kept (of)    | pruning | setup  | "
           "map total | HV     | peak RSS")  # fmt: skip
     for name in args.machine or MACHINES:

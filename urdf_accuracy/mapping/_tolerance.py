@@ -29,7 +29,7 @@ from ..error_model import ErrorParameter
 from ..exceptions import InfeasibleTarget
 from ..kinematics import pose_jacobians
 from ..machine import Machine
-from . import _scan, _why
+from . import _why
 from ._cost import CostModel
 from ._distance import bound_factor, distance_blocks
 from ._formulation import ExactReference, Explanation, formulation_repr
@@ -40,6 +40,8 @@ from ._tolerance_options import tolerance_arguments
 #: Share of the designs a repair loosens up to the target instead of their own accuracy
 #: (it fills the front's cheap end, where the designs meet the target).
 TARGET_SHARE = 0.05
+#: Rows per block up to which the repair raises against every row (beyond: an active set).
+ALL_ACTIVE = 16
 #: Default NSGA-II generations per searched tolerance (at least 200): the generations a
 #: front needs grow with the tolerances searched (docs/mapping.md).
 GENERATIONS_PER_VARIABLE = 15
@@ -212,29 +214,27 @@ class ToleranceFormulation:
         The limits: the design's own accuracy (for the designs ``to_target``, at least the
         target) and the larger of its orientation and the orientation target, estimated
         on the active rows and corrected on every row (:func:`._loosen.loosen_checked`).
+        Active: every row up to :data:`ALL_ACTIVE` rows, else the rows that bound the
+        previous call's designs (the same result, in a fraction of the time).
         """
         scanners = [self.position_rows.scanner]
         if self.orientation_target is not None:
             scanners.append(self.orientation_rows.scanner)
         active = self._active
-        if all(len(rows) <= _scan.DIRECT_ROWS for rows in scanners):  # few: all of them
+        if all(len(rows) <= ALL_ACTIVE for rows in scanners):  # few: all of them
             active = [np.arange(len(rows)) for rows in scanners]
         elif active is None:  # the rows that bound these designs now
             active = [rows.scan(T, rows.worst(T) * (1.0 - BINDING))[2] for rows in scanners]
-        # the worst case over the active rows: the limit, unless a row beyond them is
-        # larger (the check finds it and redoes the design with its own worst case)
-        limits = [
-            (T @ rows.matrix[index].T).max(axis=1, initial=0.0)
-            for rows, index in zip(scanners, active, strict=True)
-        ]
+        # the worst case over the active rows (a row beyond them larger: the check redoes it)
+        limits = [(T @ rows.matrix[index].T).max(axis=1, initial=0.0)
+                  for rows, index in zip(scanners, active, strict=True)]  # fmt: skip
         if to_target is not None:
             limits[0] = np.where(to_target, np.maximum(limits[0], self.target), limits[0])
         if self.orientation_target is not None:
             limits[1] = np.maximum(limits[1], self.orientation_target)
         blocks = list(zip(scanners, limits, strict=True))
         out, worst, self._active = loosen_checked(T, blocks, orders, self.upper, active)
-        orientation_out = worst[1] if len(worst) > 1 else None
-        self._memo = (out.copy(), worst[0], orientation_out)
+        self._memo = (out.copy(), worst[0], worst[1] if len(worst) > 1 else None)
         return out
 
     def loosen(self, T: np.ndarray, rng: np.random.Generator | None = None) -> np.ndarray:
