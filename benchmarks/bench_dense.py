@@ -27,7 +27,7 @@ the same defaults, the previous scan and check (``_previous_scan.py``: single pr
 every column, the near rows by ``np.nonzero`` of the (population, rows) mask) beside the
 shipped one, on the same rows, each in a fresh process: CPU seconds of the setup, of the
 whole ``map_accuracy`` and of the scans in it, wall seconds, the hypervolume ratio and the
-peak resident memory.
+peak resident memory (``--poses 0``: the default poses, 100 random and the corners).
 """
 
 from __future__ import annotations
@@ -122,7 +122,8 @@ for owner in (_previous_scan.RowScan, _scan.RowScan):  # CPU time inside the sca
             spent[0] += time.process_time() - start
     owner.scan = timed
 wall, cpu = time.perf_counter(), time.process_time()
-f = cls.from_options(machine, {{"poses": {poses}, "target": "20um"}})
+options = {{"target": "20um", **({{"poses": {poses}}} if {poses} else {{}})}}  # 0: the defaults
+f = cls.from_options(machine, options)
 setup = time.process_time() - cpu
 result = map_accuracy(machine, f)
 print(json.dumps({{
@@ -160,7 +161,8 @@ def scan_main(machines: list[str], sizes: list[int], previous: bool) -> None:
             for method in ("previous", "new"):
                 if method in runs:
                     r = runs[method]
-                    print(f"{name:18s} {poses:6d} p | {method:8s} | {r['rows']:6d} | "
+                    size = f"{poses:6d} p" if poses else "defaults"
+                    print(f"{name:18s} {size} | {method:8s} | {r['rows']:6d} | "
                           f"{r['setup']:7.1f} s | {r['map_cpu']:6.1f} s ({r['scan_cpu']:5.1f} s) | "
                           f"{r['wall']:5.1f} s | {r['hv']:.4f} | {r['rss_mib']:5.0f} MiB")  # fmt: skip
             if "previous" in runs:
