@@ -167,8 +167,10 @@ def scan_main(machines: list[str], sizes: list[int], previous: bool) -> None:
                           f"{r['wall']:5.1f} s | {r['hv']:.4f} | {r['rss_mib']:5.0f} MiB")  # fmt: skip
             if "previous" in runs:
                 p, n = runs["previous"], runs["new"]
-                print(f"{'':27s}  | ratio    | scans {p['scan_cpu'] / max(n['scan_cpu'], 1e-9):.2f}x less CPU, "
-                      f"map {p['map_cpu'] / n['map_cpu']:.2f}x, wall {p['wall'] / n['wall']:.2f}x")  # fmt: skip
+                scans = (f"scans {p['scan_cpu'] / n['scan_cpu']:.2f}x less CPU"
+                         if p["scan_cpu"] and n["scan_cpu"] else "no scan before")  # fmt: skip
+                print(f"{'':27s}  | ratio    | {scans}, map {p['map_cpu'] / n['map_cpu']:.2f}x "
+                      f"less CPU, wall {p['wall'] / n['wall']:.2f}x")  # fmt: skip
             sys.stdout.flush()
 
 
