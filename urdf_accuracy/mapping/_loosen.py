@@ -42,17 +42,32 @@ def raise_tolerances(
         The raised designs, shape (pop, N) (a new array).
     """
     T = np.array(T, dtype=float)
+    pop, n = T.shape
+    columns = np.ascontiguousarray(rows.T)  # (N, R): a tolerance's entries, contiguous
     load = T @ rows.T
-    everyone = np.arange(len(T))
-    for j in range(orders.shape[1]):
-        k = orders[:, j]
-        column = rows[:, k].T  # (pop, R)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            room = np.where(column > 0, (limits - load) / column, np.inf)
-        step = np.clip(room.min(axis=1, initial=np.inf), 0.0, None)
-        new = np.minimum(T[everyone, k] + step, upper[k])
-        load += (new - T[everyone, k])[:, None] * column
-        T[everyone, k] = new
+    flat = T.reshape(-1)
+    orders = np.asarray(orders)
+    at = np.ascontiguousarray((np.arange(pop)[:, None] * n + orders).T)  # (K, pop) into flat
+    caps = np.ascontiguousarray(upper[orders].T)
+    room = np.empty(load.shape)
+    # room = (limit - load) / entry over the rows the tolerance loads (entry > 0), the step
+    # the least room, at least 0: the slack is clipped at 0 (a row over its limit stops a
+    # tolerance it loads, rounded to 0 / entry = 0, and the rows it does not load give
+    # inf or 0 / 0 = nan, which fmin passes over); the same numbers as dividing where the
+    # entries are positive, in fewer passes over (pop, R).
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for j in range(orders.shape[1]):
+            column = columns[orders[:, j]]  # (pop, R), a new array
+            np.subtract(limits, load, out=room)
+            np.maximum(room, 0.0, out=room)
+            np.divide(room, column, out=room)
+            step = np.fmin.reduce(room, axis=1, initial=np.inf)
+            index = at[j]
+            old = flat[index]
+            new = np.minimum(old + step, caps[j])
+            column *= (new - old)[:, None]
+            load += column
+            flat[index] = new
     return T
 
 
