@@ -49,3 +49,14 @@ def test_raise_tolerances_is_the_loosening_one_row_at_a_time(n_rows):
     same = np.broadcast_to(np.arange(n), (pop, n))
     assert np.array_equal(raise_tolerances(T, rows, own, same, upper),
                           _raise_one_by_one(T, rows, own, same, upper))  # fmt: skip
+
+
+def test_raise_tolerances_with_a_tolerance_listed_twice():
+    rng = np.random.default_rng(7)
+    rows = rng.random((9, 4))
+    T = rng.uniform(0.0, 0.2, (12, 4))
+    limits = (T @ rows.T) * rng.uniform(1.0, 1.5, (12, 9))
+    orders = rng.integers(0, 4, (12, 6))  # repeats: a tolerance raised again after others
+    upper = np.full(4, 3.0)
+    expected = _raise_one_by_one(T, rows, limits, orders, upper)
+    assert np.array_equal(raise_tolerances(T, rows, limits, orders, upper), expected)

@@ -191,22 +191,37 @@ def mutate(U: np.ndarray, settings: NsgaSettings, rng: np.random.Generator) -> n
     )
 
 
+#: Extra children bred per generation beyond the population, as a share of it (at least 2):
+#: the few that duplicate a design (about 2 % where a mating neither crosses nor mutates) are
+#: dropped from one round, so a second round of tournaments, SBX and mutation almost never
+#: runs (with 5 % more and duplicates at 2 %, about once in 500 generations at pop 200).
+SPARE_SHARE = 0.05
+
+
 def offspring(U, F, CV, crowd, settings: NsgaSettings, rng, n: int) -> np.ndarray:
-    """Pop children: tournaments, SBX, polynomial mutation, duplicates replaced (3 tries)."""
+    """Pop children: tournaments, SBX, polynomial mutation, duplicates replaced.
+
+    One round breeds :data:`SPARE_SHARE` more children than needed, and the first pop of
+    them that duplicate neither a design of U nor an earlier child are kept; should
+    duplicates eat the spare, up to two more rounds follow, then mutated parents fill in.
+    """
     pop = settings.pop
+    spare = max(2, int(np.ceil(SPARE_SHARE * pop)))
     children = np.zeros((0, n))
     seen = set(_keys(U))
     for _ in range(3):
         need = pop - len(children)
-        matings = (need + 1) // 2
+        matings = (need + spare + 1) // 2
         parents = tournament(F, CV, crowd, 2 * matings, rng).reshape(2, matings)
         c1, c2 = sbx(U[parents[0]], U[parents[1]], settings, rng)
-        new = mutate(np.vstack([c1, c2])[:need], settings, rng)
-        keep = np.ones(len(new), bool)
+        new = mutate(np.vstack([c1, c2]), settings, rng)
+        keep = np.zeros(len(new), bool)
         for i, key in enumerate(_keys(new)):
-            keep[i] = key not in seen
-            seen.add(key)
-        children = np.vstack([children, new[keep]])
+            if key not in seen:
+                keep[i] = True
+                seen.add(key)
+        new = new[keep][:need]
+        children = new if not len(children) else np.vstack([children, new])
         if len(children) == pop:
             return children
     return np.vstack(
