@@ -6,7 +6,16 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from urdf_accuracy.mapping import NsgaSettings
 from urdf_accuracy.mapping._loosen import raise_tolerances
+from urdf_accuracy.mapping._operators import (
+    INFEASIBLE_RANK,
+    crowding_distance,
+    offspring,
+    sbx,
+    survival,
+    tournament,
+)
 
 
 def _raise_one_by_one(T, rows, limits, orders, upper):
@@ -60,3 +69,89 @@ def test_raise_tolerances_with_a_tolerance_listed_twice():
     upper = np.full(4, 3.0)
     expected = _raise_one_by_one(T, rows, limits, orders, upper)
     assert np.array_equal(raise_tolerances(T, rows, limits, orders, upper), expected)
+
+
+def _dominates(f, g):
+    return bool(np.all(f <= g) and np.any(f < g))
+
+
+def test_tournament_against_each_pair_judged_by_hand():
+    rng = np.random.default_rng(11)
+    F = np.round(rng.random((30, 2)), 1)  # ties in each objective and equal points
+    CV = np.where(rng.random(30) < 0.3, np.round(rng.random(30), 1), 0.0)
+    crowd = np.round(rng.random(30), 1)
+    crowd[:3] = np.inf
+    won = tournament(F, CV, crowd, 500, np.random.default_rng(4))
+    draws = np.random.default_rng(4)  # the same draws: two parents and a coin per match
+    a, b = draws.integers(0, 30, 500), draws.integers(0, 30, 500)
+    coin = draws.random(500) < 0.5
+    for i in range(500):
+        x, y = a[i], b[i]
+        if CV[x] > 0 or CV[y] > 0:
+            best = x if CV[x] < CV[y] else y if CV[y] < CV[x] else None
+        elif _dominates(F[x], F[y]) or _dominates(F[y], F[x]):
+            best = x if _dominates(F[x], F[y]) else y
+        else:
+            best = x if crowd[x] > crowd[y] else y if crowd[y] > crowd[x] else None
+        assert won[i] == (best if best is not None else (x if coin[i] else y))
+
+
+def test_survival_against_brute_force_fronts():
+    # crowding_distance is pymoo's on distinct points (tests/test_mapping_pymoo.py); here
+    # equal points too, which it keeps as points (pymoo's filters them out)
+    rng = np.random.default_rng(8)
+    for trial in range(6):
+        F = np.round(rng.random((80, 2)), 2)
+        CV = np.where(rng.random(80) < 0.25, rng.random(80), 0.0)
+        pop = 30 + 5 * trial
+        kept, rank, crowd = survival(F, CV, pop)
+        assert len(kept) == pop and len(set(kept.tolist())) == pop
+        # brute-force fronts of the feasible designs
+        left, fronts = set(np.flatnonzero(CV <= 0).tolist()), []
+        while left:
+            front = {i for i in left if not any(_dominates(F[j], F[i]) for j in left)}
+            fronts.append(sorted(front))
+            left -= front
+        count = 0
+        for r, front in enumerate(fronts):
+            mine = kept[rank == r]
+            if count + len(front) <= pop:  # whole: every member, pymoo's crowding
+                assert sorted(mine.tolist()) == front
+                expected = crowding_distance(F[mine])
+                np.testing.assert_allclose(crowd[rank == r], expected, rtol=1e-12)
+            else:  # cut: the most crowded of the front, their crowding among themselves
+                whole = crowding_distance(F[front])
+                chosen = np.isin(front, mine)
+                assert whole[chosen].min() >= whole[~chosen].max()
+                assert len(mine) == pop - count
+                expected = crowding_distance(F[mine])
+                np.testing.assert_allclose(crowd[rank == r], expected, rtol=1e-12)
+            count += len(mine)
+            if count >= pop:
+                break
+        infeasible = kept[rank == INFEASIBLE_RANK]
+        assert count + len(infeasible) == pop
+        others = np.setdiff1d(np.flatnonzero(CV > 0), infeasible)
+        assert not len(infeasible) or not len(others) or CV[infeasible].max() <= CV[others].min()
+
+
+def test_offspring_in_one_round_are_distinct_new_designs(monkeypatch):
+    from urdf_accuracy.mapping import _operators
+
+    rng = np.random.default_rng(2)
+    settings = NsgaSettings(pop=200)
+    U = rng.random((200, 16))
+    U[100:] = U[:100]  # equal parents: matings that neither cross nor mutate copy them
+    F = rng.random((200, 2))
+    calls = []
+    monkeypatch.setattr(_operators, "sbx", lambda *a: calls.append(1) or sbx(*a))
+    children = offspring(U, F, np.zeros(200), np.ones(200), settings, rng, 16)
+    assert children.shape == (200, 16) and np.all((children >= 0) & (children <= 1))
+    keys = {c.tobytes() for c in np.round(np.vstack([U, children]), 14) + 0.0}
+    assert len(keys) == 100 + 200  # no child repeats a parent or another child
+    assert len(calls) == 1  # one round: the spare children covered the duplicates
+    # nothing new to breed (no crossover, no mutation): every round fails, parents mutated
+    frozen = NsgaSettings(pop=20, crossover_prob=0.0, mutation_prob=0.0)
+    calls.clear()
+    same = offspring(U[:20], F[:20], np.zeros(20), np.ones(20), frozen, rng, 16)
+    assert same.shape == (20, 16) and len(calls) == 3

@@ -31,48 +31,74 @@ def nondominated_sorted(F: np.ndarray) -> np.ndarray:
 class Archive:
     """Non-dominated feasible designs ``X, F, G``, sorted by the first objective.
 
+    The three are kept side by side in one array (a design's row: X, then F, then G), so
+    that each filtering or merge is one indexing; ``X``, ``F`` and ``G`` are copies.
+
     Args:
         size: The most designs kept.
     """
 
     def __init__(self, size: int):
         self.size = size
-        self.X: np.ndarray | None = None
-        self.F: np.ndarray | None = None
-        self.G: np.ndarray | None = None
+        self._rows: np.ndarray | None = None  # (K, N + 2 + m)
+        self._n = 0
+        self._f0: np.ndarray | None = None  # the first objective, contiguous (K,)
+        self._f1: np.ndarray | None = None
+
+    @property
+    def X(self) -> np.ndarray | None:  # noqa: N802 - the designs, as the outcome names them
+        return None if self._rows is None else self._rows[:, : self._n].copy()
+
+    @property
+    def F(self) -> np.ndarray | None:  # noqa: N802
+        return None if self._rows is None else self._rows[:, self._n : self._n + 2].copy()
+
+    @property
+    def G(self) -> np.ndarray | None:  # noqa: N802
+        return None if self._rows is None else self._rows[:, self._n + 2 :].copy()
 
     def add(self, X: np.ndarray, F: np.ndarray, G: np.ndarray, CV: np.ndarray) -> None:
         """Merge designs in (the infeasible ones, CV > 0, are ignored)."""
         ok = np.flatnonzero(CV <= 0.0)
         new = ok[nondominated_sorted(F[ok])]
-        Xn, Fn, Gn = X[new], F[new], G[new]
-        if self.X is None or not len(self.F):
-            self.X, self.F, self.G = Xn, Fn, Gn
+        if self._rows is None or not len(self._rows):
+            self._n = X.shape[1]
+            self._set(np.hstack([X[new], F[new], G[new]]))
             self._thin()
             return
-        A = self.F
+        f0, f1 = F[new, 0], F[new, 1]
+        a0, a1 = self._f0, self._f1
         # The archive's design with the largest first objective <= the new one's has the
         # smallest second among those: the new design is dominated (or equalled) iff by it.
-        before = np.searchsorted(A[:, 0], Fn[:, 0], side="right") - 1
-        fresh = (before < 0) | (A[np.maximum(before, 0), 1] > Fn[:, 1])
-        Xn, Fn, Gn = Xn[fresh], Fn[fresh], Gn[fresh]
-        if not len(Fn):
+        before = np.searchsorted(a0, f0, side="right") - 1
+        fresh = (before < 0) | (a1[np.maximum(before, 0)] > f1)
+        if not fresh.any():
             return
+        new, f0, f1 = new[fresh], f0[fresh], f1[fresh]
         # The same the other way: an archive design dominated by a fresh one goes.
-        before = np.searchsorted(Fn[:, 0], A[:, 0], side="right") - 1
-        stays = (before < 0) | (Fn[np.maximum(before, 0), 1] > A[:, 1])
-        self.X, self.F, self.G = self.X[stays], A[stays], self.G[stays]
-        at = np.searchsorted(self.F[:, 0], Fn[:, 0])
-        self.X = np.insert(self.X, at, Xn, axis=0)
-        self.F = np.insert(self.F, at, Fn, axis=0)
-        self.G = np.insert(self.G, at, Gn, axis=0)
+        before = np.searchsorted(f0, a0, side="right") - 1
+        stays = np.flatnonzero((before < 0) | (f1[np.maximum(before, 0)] > a1))
+        # Merged in order of the first objective: a fresh design goes after the archive's
+        # designs with a smaller first objective (none equal: those would dominate it).
+        at = np.searchsorted(a0[stays], f0)
+        place_new = at + np.arange(len(at))
+        place_old = np.arange(len(stays)) + np.searchsorted(at, np.arange(len(stays)), "right")
+        rows = np.empty((len(stays) + len(new), self._rows.shape[1]))
+        rows[place_old] = self._rows[stays]
+        rows[place_new] = np.hstack([X[new], F[new], G[new]])
+        self._set(rows)
         self._thin()
+
+    def _set(self, rows: np.ndarray) -> None:
+        self._rows = rows
+        self._f0 = np.ascontiguousarray(rows[:, self._n])
+        self._f1 = np.ascontiguousarray(rows[:, self._n + 1])
 
     def _thin(self) -> None:
         """Drop the most crowded designs beyond ``size`` (crowding of the sorted front)."""
-        excess = len(self.F) - self.size
+        excess = len(self._rows) - self.size
         if excess <= 0:
             return
-        crowd = _sorted_crowding(self.F)
+        crowd = _sorted_crowding(np.column_stack([self._f0, self._f1]))
         keep = np.sort(np.argsort(-crowd, kind="stable")[: self.size])
-        self.X, self.F, self.G = self.X[keep], self.F[keep], self.G[keep]
+        self._set(self._rows[keep])

@@ -109,7 +109,9 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
     front cut is recomputed over the designs kept of it, as the package's loop did before
     (pymoo's NSGA2 keeps that of the whole front): on the paper's example (16 x 30, 30 seeds)
     the whole front's gave a hypervolume 5 % lower on average, the kept designs' the same
-    as before within the spread between seeds.
+    as before within the spread between seeds. Each front is sorted once (by the first
+    objective, the second falling): its crowding, and that of the designs kept of it, are
+    read along that order, and the designs kept of a front come in it.
 
     Returns:
         ``(kept indices (pop,), rank (pop,), crowding (pop,))``.
@@ -119,11 +121,13 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
     count = 0
     for r, front in enumerate(pareto_fronts(F[feasible]) if feasible.size else []):
         members = feasible[front]
-        crowd = crowding_distance(F[members])
+        Fm = F[members]
+        order = np.lexsort((-Fm[:, 1], Fm[:, 0]))
+        members, Fm = members[order], Fm[order]
+        crowd = _sorted_crowding(Fm)
         if count + len(members) > pop:
-            best = np.argsort(-crowd, kind="stable")[: pop - count]
-            members = members[best]
-            crowd = crowding_distance(F[members])
+            best = np.sort(np.argsort(-crowd, kind="stable")[: pop - count])
+            members, crowd = members[best], _sorted_crowding(Fm[best])
         kept.append(members)
         ranks.append(np.full(len(members), r, dtype=np.int64))
         crowds.append(crowd)
@@ -136,6 +140,8 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
         kept.append(infeasible)
         ranks.append(np.full(len(infeasible), INFEASIBLE_RANK, dtype=np.int64))
         crowds.append(np.zeros(len(infeasible)))
+    if len(kept) == 1:
+        return kept[0], ranks[0], crowds[0]
     return np.concatenate(kept), np.concatenate(ranks), np.concatenate(crowds)
 
 
@@ -148,13 +154,19 @@ def tournament(F, CV, crowd, n: int, rng: np.random.Generator) -> np.ndarray:
     size = len(F)
     a, b = rng.integers(0, size, n), rng.integers(0, size, n)
     coin = rng.random(n) < 0.5
-    either = (CV[a] > 0) | (CV[b] > 0)
-    by_cv = np.where(CV[a] < CV[b], a, np.where(CV[b] < CV[a], b, np.where(coin, a, b)))
-    a_dom = np.all(F[a] <= F[b], axis=1) & np.any(F[a] < F[b], axis=1)
-    b_dom = np.all(F[b] <= F[a], axis=1) & np.any(F[b] < F[a], axis=1)
-    by_crowd = np.where(
-        crowd[a] > crowd[b], a, np.where(crowd[b] > crowd[a], b, np.where(coin, a, b))
-    )
+    tie = np.where(coin, a, b)
+    cv_a, cv_b = CV[a], CV[b]
+    either = (cv_a > 0) | (cv_b > 0)
+    by_cv = np.where(cv_a < cv_b, a, np.where(cv_b < cv_a, b, tie))
+    if F.shape[1] == 2:  # the objectives one at a time: elementwise, no reduction over 2
+        f0a, f0b, f1a, f1b = F[a, 0], F[b, 0], F[a, 1], F[b, 1]
+        a_dom = (f0a <= f0b) & (f1a <= f1b) & ((f0a < f0b) | (f1a < f1b))
+        b_dom = (f0b <= f0a) & (f1b <= f1a) & ((f0b < f0a) | (f1b < f1a))
+    else:
+        a_dom = np.all(F[a] <= F[b], axis=1) & np.any(F[a] < F[b], axis=1)
+        b_dom = np.all(F[b] <= F[a], axis=1) & np.any(F[b] < F[a], axis=1)
+    crowd_a, crowd_b = crowd[a], crowd[b]
+    by_crowd = np.where(crowd_a > crowd_b, a, np.where(crowd_b > crowd_a, b, tie))
     by_dom = np.where(a_dom, a, np.where(b_dom, b, by_crowd))
     return np.where(either, by_cv, by_dom)
 
@@ -193,8 +205,8 @@ def mutate(U: np.ndarray, settings: NsgaSettings, rng: np.random.Generator) -> n
 
 #: Extra children bred per generation beyond the population, as a share of it (at least 2):
 #: the few that duplicate a design (about 2 % where a mating neither crosses nor mutates) are
-#: dropped from one round, so a second round of tournaments, SBX and mutation almost never
-#: runs (with 5 % more and duplicates at 2 %, about once in 500 generations at pop 200).
+#: dropped from one round, so a second round of tournaments, SBX and mutation seldom runs
+#: (3 generations of 239 on vmc_3axis at the defaults, against almost every one before).
 SPARE_SHARE = 0.05
 
 
