@@ -46,15 +46,18 @@ class Archive:
         self._f1: np.ndarray | None = None
 
     @property
-    def X(self) -> np.ndarray | None:  # noqa: N802 - the designs, as the outcome names them
+    def X(self) -> np.ndarray | None:
+        """The designs, shape (K, N) (None before the first batch)."""
         return None if self._rows is None else self._rows[:, : self._n].copy()
 
     @property
-    def F(self) -> np.ndarray | None:  # noqa: N802
+    def F(self) -> np.ndarray | None:
+        """The objectives, shape (K, 2)."""
         return None if self._rows is None else self._rows[:, self._n : self._n + 2].copy()
 
     @property
-    def G(self) -> np.ndarray | None:  # noqa: N802
+    def G(self) -> np.ndarray | None:
+        """The constraints, shape (K, m)."""
         return None if self._rows is None else self._rows[:, self._n + 2 :].copy()
 
     def add(self, X: np.ndarray, F: np.ndarray, G: np.ndarray, CV: np.ndarray) -> None:
