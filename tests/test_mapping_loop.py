@@ -35,7 +35,7 @@ def _raise_one_by_one(T, rows, limits, orders, upper):
     return T
 
 
-@pytest.mark.parametrize("n_rows", [0, 1, 4, 40])
+@pytest.mark.parametrize("n_rows", [0, 1, 4, 17, 40, 120])
 def test_raise_tolerances_is_the_loosening_one_row_at_a_time(n_rows):
     rng = np.random.default_rng(n_rows)
     n, pop = 7, 30

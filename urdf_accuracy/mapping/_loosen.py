@@ -22,6 +22,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ._raise import raise_in_order
 from ._scan import RowScan
 
 
@@ -41,70 +42,7 @@ def raise_tolerances(
     Returns:
         The raised designs, shape (pop, N) (a new array).
     """
-    T = np.array(T, dtype=float)
-    pop, n = T.shape
-    orders = np.asarray(orders)
-    if orders.shape[1] > 1 and np.any(np.diff(np.sort(orders, axis=1), axis=1) == 0):
-        return _raise_repeated(T, rows, limits, orders, upper)
-    at = np.ascontiguousarray((np.arange(pop)[:, None] * n + orders).T)  # (K, pop) into T
-    steps = np.ascontiguousarray(orders.T)
-    values = T.reshape(-1)[at]  # (K, pop): each step's tolerance of each design
-    caps = upper[steps]
-    # room = (limit - load) / entry over the rows the tolerance loads (entry > 0), the step
-    # the least room, at least 0: the slack is clipped at 0 (a row over its limit stops a
-    # tolerance it loads, rounded to 0 / entry = 0, and the rows it does not load give
-    # inf or 0 / 0 = nan, which fmin passes over); the same numbers as dividing where the
-    # entries are positive, in fewer passes. Few rows: designs along the last axis (R, pop),
-    # so that the least room is a few elementwise minima; many: rows along it (pop, R).
-    few = len(rows) <= FEW_ROWS
-    if few:
-        load = np.ascontiguousarray((T @ rows.T).T)  # the same products as (pop, R)'s
-        limits = np.ascontiguousarray(np.asarray(limits).T)
-        columns, axis = np.ascontiguousarray(rows), 0
-    else:
-        load, columns, axis = T @ rows.T, np.ascontiguousarray(rows.T), 1
-    room = np.empty(load.shape)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for j in range(len(steps)):
-            # the tolerance's entries of each design's row, a new array
-            column = columns.take(steps[j], axis=1) if few else columns[steps[j]]
-            np.subtract(limits, load, out=room)
-            np.maximum(room, 0.0, out=room)
-            np.divide(room, column, out=room)
-            step = np.fmin.reduce(room, axis=axis, initial=np.inf)
-            old = values[j]
-            new = np.minimum(old + step, caps[j])
-            column *= new - old if few else (new - old)[:, None]
-            load += column
-            values[j] = new
-    T.reshape(-1)[at] = values  # each design's tolerances are distinct: one write each
-    return T
-
-
-#: Up to this many rows :func:`raise_tolerances` lays designs along the last axis.
-FEW_ROWS = 16
-
-
-def _raise_repeated(T, rows, limits, orders, upper):
-    """:func:`raise_tolerances` where a design lists a tolerance twice (read back each step)."""
-    columns = np.ascontiguousarray(rows.T)
-    load = T @ rows.T
-    everyone = np.arange(len(T))
-    room = np.empty(load.shape)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        for j in range(orders.shape[1]):
-            k = orders[:, j]
-            column = columns[k]
-            np.subtract(limits, load, out=room)
-            np.maximum(room, 0.0, out=room)
-            np.divide(room, column, out=room)
-            step = np.fmin.reduce(room, axis=1, initial=np.inf)
-            old = T[everyone, k]
-            new = np.minimum(old + step, upper[k])
-            column *= (new - old)[:, None]
-            load += column
-            T[everyone, k] = new
-    return T
+    return raise_in_order(T, rows, limits, orders, upper)  # the kernel: see ._raise
 
 
 def loosen_active(

@@ -1,0 +1,111 @@
+"""The loosening's kernel: each design's tolerances raised in its order against its rows.
+
+Step j raises tolerance ``k = orders[i, j]`` of design i by the least room over the rows that
+it loads (entry ``rows[r, k] > 0``), ``(limit - load) / entry``, at least 0, and at most up to
+``upper[k]``; the rows' loads follow. Every variant here gives the same numbers as that loop
+written with the rows along the last axis (tests/test_mapping_loop.py checks them bitwise
+against a loop over designs and rows):
+
+- the slack is clipped at 0 and divided by every entry: a row at or over its limit stops a
+  tolerance it loads (0 / entry = 0), and the rows the tolerance does not load give inf or
+  0 / 0 = nan, which ``fmin`` passes over: no mask;
+- few rows (:data:`FEW_ROWS`): the designs along the last axis, (R, pop), so that the least
+  room is a few elementwise minima rather than a reduction over a handful per design;
+- many rows: most steps cannot move (in a repair, about 9 of 10: a row that loads the
+  tolerance is already at its limit), so the kernel keeps, per design and tolerance, the
+  count of rows at or over their limit that load it (a 0/1 matrix product, exact), and
+  computes the room only for the designs whose tolerance is neither so blocked nor at its
+  bound; only the designs that moved update their loads and counts. A blocked design's
+  step is 0 in the loop as written, so its result is the same.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Up to this many rows, the designs are laid along the last axis.
+FEW_ROWS = 16
+
+
+def raise_in_order(
+    T: np.ndarray, rows: np.ndarray, limits: np.ndarray, orders: np.ndarray, upper: np.ndarray
+) -> np.ndarray:
+    """See :func:`._loosen.raise_tolerances` (the same arguments and result)."""
+    T = np.array(T, dtype=float)
+    orders = np.asarray(orders)
+    limits = np.asarray(limits)
+    if orders.shape[1] > 1 and np.any(np.diff(np.sort(orders, axis=1), axis=1) == 0):
+        return _repeated(T, rows, limits, orders, upper)
+    pop, n = T.shape
+    at = np.ascontiguousarray((np.arange(pop)[:, None] * n + orders).T)  # (K, pop) into T
+    steps = np.ascontiguousarray(orders.T)
+    values = T.reshape(-1)[at]  # (K, pop): each step's tolerance of each design
+    kernel = _few if len(rows) <= FEW_ROWS else _many
+    with np.errstate(divide="ignore", invalid="ignore"):
+        kernel(T, rows, limits, steps, values, upper[steps])
+    T.reshape(-1)[at] = values  # each design's tolerances are distinct: one write each
+    return T
+
+
+def _few(T, rows, limits, steps, values, caps) -> None:
+    """The steps with the designs along the last axis (``values`` updated in place)."""
+    load = np.ascontiguousarray((T @ rows.T).T)  # the same products as (pop, R)'s
+    limits = np.ascontiguousarray(limits.T)
+    columns = np.ascontiguousarray(rows)
+    room = np.empty(load.shape)
+    for j in range(len(steps)):
+        column = columns.take(steps[j], axis=1)  # (R, pop), a new array
+        np.subtract(limits, load, out=room)
+        np.maximum(room, 0.0, out=room)
+        np.divide(room, column, out=room)
+        step = np.fmin.reduce(room, axis=0, initial=np.inf)
+        old = values[j]
+        new = np.minimum(old + step, caps[j])
+        column *= new - old
+        load += column
+        values[j] = new
+
+
+def _many(T, rows, limits, steps, values, caps) -> None:
+    """The steps of the designs that can move only (``values`` updated in place)."""
+    load = T @ rows.T
+    columns = np.ascontiguousarray(rows.T)  # (N, R): a tolerance's entries, contiguous
+    loads = (rows > 0).astype(float)  # (R, N): which tolerances a row loads
+    blocked = ((limits - load) <= 0).astype(float) @ loads  # (pop, N): rows at their limit
+    everyone = np.arange(len(T))
+    for j in range(len(steps)):
+        k, old, cap = steps[j], values[j], caps[j]
+        new = np.minimum(old, cap)  # the step of a blocked design is 0
+        free = np.flatnonzero((blocked[everyone, k] == 0) & (old < cap))
+        if len(free):
+            room = np.maximum(limits[free] - load[free], 0.0)
+            room /= columns[k[free]]
+            step = np.fmin.reduce(room, axis=1, initial=np.inf)
+            new[free] = np.minimum(old[free] + step, cap[free])
+        moved = np.flatnonzero(new != old)
+        if len(moved):
+            load[moved] += (new - old)[moved, None] * columns[k[moved]]
+            blocked[moved] = ((limits[moved] - load[moved]) <= 0).astype(float) @ loads
+        values[j] = new
+
+
+def _repeated(T, rows, limits, orders, upper) -> np.ndarray:
+    """The steps where a design lists a tolerance twice (each read back from T)."""
+    columns = np.ascontiguousarray(rows.T)
+    load = T @ rows.T
+    everyone = np.arange(len(T))
+    room = np.empty(load.shape)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for j in range(orders.shape[1]):
+            k = orders[:, j]
+            column = columns[k]
+            np.subtract(limits, load, out=room)
+            np.maximum(room, 0.0, out=room)
+            np.divide(room, column, out=room)
+            step = np.fmin.reduce(room, axis=1, initial=np.inf)
+            old = T[everyone, k]
+            new = np.minimum(old + step, upper[k])
+            column *= (new - old)[:, None]
+            load += column
+            T[everyone, k] = new
+    return T
