@@ -1,7 +1,8 @@
 """The optimiser, side by side in one run: the previous hand-written NSGA-II loop
 (``_previous_nsga.py``), the shipped loop on pymoo's kernels, and pymoo's NSGA2 class through
 ``map_accuracy(algorithm=...)``; the whole ``map`` process; each bundled machine against its
-floor. Called by ``bench_mapping.py`` (``--optimiser`` runs this part only).
+floor, beside the loop before issue 18 item 5 (``_previous_loop.py``). Called by
+``bench_mapping.py`` (``--optimiser`` runs this part only; ``--floors`` the floors only).
 
 Times are CPU seconds of this process (``time.process_time``) and wall seconds; on a loaded
 machine the CPU figures are the steadier, and both sides of a ratio are measured in the same
@@ -10,6 +11,7 @@ run.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import resource
 import statistics
@@ -29,6 +31,7 @@ from urdf_accuracy.mapping._hypervolume import staircase_area
 from urdf_accuracy.mapping._nsga import run_nsga
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _previous_loop import previous_loop
 from _previous_nsga import previous_run_nsga
 
 REPO = Path(__file__).resolve().parents[1]
@@ -150,10 +153,17 @@ def whole_process(runs: int = 3) -> None:
     )
 
 
-def floors() -> None:
-    """Each bundled machine's map in-process against its floor (Jacobians + evaluations)."""
+def floors(seeds: int = 1) -> None:
+    """Each bundled machine's map in-process against its floor (Jacobians + evaluations).
+
+    Beside the shipped loop, the loop before issue 18 item 5 (``_previous_loop.py``,
+    swapped into the package for the run): CPU s of one run (the mean over the seeds),
+    hypervolume ratio and gap of the cheapest design to the exact optimum at the target
+    (means over the seeds 0 .. seeds - 1).
+    """
     print("   in-process map at the defaults (target 20 um) against its floor (Jacobians of "
-          "every pose + every evaluation, pop x gen designs in batches of pop), CPU s:")  # fmt: skip
+          "every pose + every evaluation, pop x gen designs in batches of pop), CPU s; the "
+          f"loop before issue 18 item 5 beside the shipped one, means over {seeds} seed(s):")  # fmt: skip
     for name in BUNDLED:
         m = ua.load_machine(ROBOTS / f"{name}.urdf")
         with threadpool_limits(1, "blas"):
@@ -166,12 +176,22 @@ def floors() -> None:
             for _ in range(f.default_gen):
                 f.evaluate(X)
             floor = time.process_time() - start
-        start = time.process_time()
-        result = ua.map_accuracy(m, target="20um")
-        cpu = time.process_time() - start
+        cells, cpus = [], []
+        for label, swap in (("previous loop", previous_loop), ("shipped", contextlib.nullcontext)):
+            cpu, hv, gap = [], [], []
+            for seed in range(seeds):
+                with swap():
+                    start = time.process_time()
+                    result = ua.map_accuracy(m, target="20um", seed=seed)
+                    cpu.append(time.process_time() - start)
+                hv.append(result.hypervolume_ratio)
+                gap.append(result.exact_at_target["gap_percent"])
+            cpus.append(np.mean(cpu))
+            cells.append(f"{label} {cpus[-1]:.2f} s, {cpus[-1] / floor:.0f}x, HV "
+                         f"{np.mean(hv):.4f}, cheapest +{np.mean(gap):.2f} %")  # fmt: skip
         print(
-            f"     {name:18s} pop {f.default_pop} x {f.default_gen} gen: floor {floor:.3f} s, "
-            f"map {cpu:.2f} s ({result.wall_time:.2f} s wall), {cpu / floor:.0f}x the floor, HV "
-            f"{result.hypervolume_ratio:.4f}",
+            f"     {name:18s} pop {f.default_pop} x {f.default_gen} gen: floor {floor:.3f} s; "
+            + "; ".join(cells)
+            + f"; shipped / previous {cpus[1] / cpus[0]:.2f}x",
             flush=True,
         )

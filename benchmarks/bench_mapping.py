@@ -1,14 +1,15 @@
 """Benchmark of the accuracy mapping, the previous method side by side in the same run.
 
 Run from the repository root (``--no-previous`` skips the previous method, which takes
-minutes on the five-axis machines; ``--optimiser`` runs part 0 only):
+minutes on the five-axis machines; ``--optimiser`` runs part 0 only, ``--floors`` its floors
+only, ``--seeds N`` gives the floors' means over N seeds):
 
     python benchmarks/bench_mapping.py
 
 0. The optimiser (``_bench_optimiser.py``): the previous hand-written NSGA-II loop, the shipped
    loop on pymoo's kernels and pymoo's NSGA2 class through ``algorithm=`` on vmc_3axis,
    head_table_5axis and the paper's example; the whole ``map`` process with both loops; each
-   bundled machine's run against its floor.
+   bundled machine's run against its floor, beside the loop before issue 18 item 5.
 
 1. The paper's example (pallet changer, paper formulation, the paper's settings).
 2. The tolerance formulation at the defaults on every bundled machine (target 20 um), and
@@ -148,13 +149,19 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--no-previous", action="store_true", help="skip the previous method")
     parser.add_argument("--optimiser", action="store_true", help="part 0 only (the optimiser)")
+    parser.add_argument("--floors", action="store_true", help="the floors of part 0 only")
+    parser.add_argument("--seeds", type=int, default=1, help="seeds of the floors (default 1)")
     args = parser.parse_args()
     previous = not args.no_previous
     print(f"python {platform.python_version()}, numpy {np.__version__}, {os.cpu_count()} cores")
     print(f"load average before: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    if args.floors:
+        floors(args.seeds)
+        print(f"load average while measuring: {os.getloadavg()[0]:.2f}")
+        return
     optimiser_rows()
     whole_process()
-    floors()
+    floors(args.seeds)
     if args.optimiser:
         print(f"load average while measuring: {os.getloadavg()[0]:.2f}")
         return
