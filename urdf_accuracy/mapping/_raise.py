@@ -72,21 +72,25 @@ def _many(T, rows, limits, steps, values, caps) -> None:
     columns = np.ascontiguousarray(rows.T)  # (N, R): a tolerance's entries, contiguous
     loads = (rows > 0).astype(float)  # (R, N): which tolerances a row loads
     blocked = ((limits - load) <= 0).astype(float) @ loads  # (pop, N): rows at their limit
-    everyone = np.arange(len(T))
+    at = np.arange(len(T)) * T.shape[1] + steps  # (K, pop) into blocked
+    blocked_flat = blocked.reshape(-1)
     for j in range(len(steps)):
-        k, old, cap = steps[j], values[j], caps[j]
-        new = np.minimum(old, cap)  # the step of a blocked design is 0
-        free = np.flatnonzero((blocked[everyone, k] == 0) & (old < cap))
-        if len(free):
-            room = np.maximum(limits[free] - load[free], 0.0)
-            room /= columns[k[free]]
-            step = np.fmin.reduce(room, axis=1, initial=np.inf)
-            new[free] = np.minimum(old[free] + step, cap[free])
-        moved = np.flatnonzero(new != old)
-        if len(moved):
-            load[moved] += (new - old)[moved, None] * columns[k[moved]]
-            blocked[moved] = ((limits[moved] - load[moved]) <= 0).astype(float) @ loads
-        values[j] = new
+        old, cap = values[j], caps[j]
+        # a design moves when its tolerance is below its bound and no row at its limit
+        # loads it, or above its bound (down to it); the others keep their value
+        free = np.flatnonzero((old > cap) | ((blocked_flat[at[j]] == 0) & (old < cap)))
+        if not len(free):
+            continue
+        column, limit, now = columns[steps[j, free]], limits[free], load[free]
+        room = np.maximum(limit - now, 0.0)
+        room /= column
+        step = np.fmin.reduce(room, axis=1, initial=np.inf)
+        was = old[free]
+        new = np.minimum(was + step, cap[free])
+        now += (new - was)[:, None] * column  # + 0 where it did not move: the same loads
+        load[free] = now
+        blocked[free] = ((limit - now) <= 0).astype(float) @ loads
+        values[j, free] = new
 
 
 def _repeated(T, rows, limits, orders, upper) -> np.ndarray:
