@@ -14,9 +14,10 @@ against a loop over designs and rows):
 - many rows: most steps cannot move (in a repair, about 9 of 10: a row that loads the
   tolerance is already at its limit), so the kernel keeps, per design and tolerance, the
   count of rows at or over their limit that load it (a 0/1 matrix product, exact), and
-  computes the room only for the designs whose tolerance is neither so blocked nor at its
-  bound; only the designs that moved update their loads and counts. A blocked design's
-  step is 0 in the loop as written, so its result is the same.
+  takes each design straight to its next step that can move (neither so blocked nor at its
+  bound): the steps in between change nothing in the loop as written (their step is 0, the
+  loads stay, so does what blocks the design). One pass moves every design by one such
+  step, so a call costs as many passes as the most moves of one design, not K.
 """
 
 from __future__ import annotations
@@ -67,30 +68,49 @@ def _few(T, rows, limits, steps, values, caps) -> None:
 
 
 def _many(T, rows, limits, steps, values, caps) -> None:
-    """The steps of the designs that can move only (``values`` updated in place)."""
+    """The moves of the designs only, each at its next step that can move (in place)."""
+    pop, n = T.shape
     load = T @ rows.T
     columns = np.ascontiguousarray(rows.T)  # (N, R): a tolerance's entries, contiguous
     loads = (rows > 0).astype(float)  # (R, N): which tolerances a row loads
-    blocked = ((limits - load) <= 0).astype(float) @ loads  # (pop, N): rows at their limit
-    at = np.arange(len(T)) * T.shape[1] + steps  # (K, pop) into blocked
-    blocked_flat = blocked.reshape(-1)
-    for j in range(len(steps)):
-        old, cap = values[j], caps[j]
-        # a design moves when its tolerance is below its bound and no row at its limit
-        # loads it, or above its bound (down to it); the others keep their value
-        free = np.flatnonzero((old > cap) | ((blocked_flat[at[j]] == 0) & (old < cap)))
-        if not len(free):
-            continue
-        column, limit, now = columns[steps[j, free]], limits[free], load[free]
+    tight = (limits - load) <= 0  # (pop, R): the rows at or over their limit
+    blocked = np.zeros((pop, n))  # (pop, N): how many of them load each tolerance
+    design, row = np.nonzero(tight)
+    np.add.at(blocked, design, loads[row])
+    orders, V, C = steps.T, values.T, caps.T  # (pop, K) each; V is a view of values
+    at = np.arange(pop)[:, None] * n + orders  # (pop, K) into blocked
+    above, below = V > C, V < C
+    position = np.zeros(pop, dtype=np.intp)  # each design's next step
+    later = np.arange(steps.shape[0])[None, :]
+    live = np.arange(pop)
+    while len(live):
+        # A step moves when its tolerance is below its bound and no row at its limit loads
+        # it, or above its bound (down to it); a design's steps between two that move
+        # change nothing (its loads, hence what blocks it, stay), so each design goes to
+        # its next step that moves, all designs at once.
+        free = blocked.reshape(-1)[at[live]] == 0
+        can = (above[live] | (free & below[live])) & (later >= position[live, None])
+        some = can.any(axis=1)
+        live = live[some]
+        if not len(live):
+            break
+        j = can[some].argmax(axis=1)
+        k, was, cap = orders[live, j], V[live, j], C[live, j]
+        column, limit, now = columns[k], limits[live], load[live]
         room = np.maximum(limit - now, 0.0)
         room /= column
         step = np.fmin.reduce(room, axis=1, initial=np.inf)
-        was = old[free]
-        new = np.minimum(was + step, cap[free])
+        new = np.minimum(was + step, cap)
         now += (new - was)[:, None] * column  # + 0 where it did not move: the same loads
-        load[free] = now
-        blocked[free] = ((limit - now) <= 0).astype(float) @ loads
-        values[j, free] = new
+        load[live] = now
+        at_limit = (limit - now) <= 0
+        changed, row = np.nonzero(at_limit != tight[live])  # rows reaching (leaving) it
+        if len(changed):
+            sign = np.where(at_limit[changed, row], 1.0, -1.0)
+            np.add.at(blocked, live[changed], sign[:, None] * loads[row])
+            tight[live[changed], row] = at_limit[changed, row]
+        V[live, j] = new
+        position[live] = j + 1
 
 
 def _repeated(T, rows, limits, orders, upper) -> np.ndarray:
