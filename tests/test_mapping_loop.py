@@ -1,5 +1,5 @@
-"""The optimiser's loop against brute force: the loosening's kernel, one round of offspring,
-survival and the archive."""
+"""The optimiser's loop against brute force: the loosening's kernel, tournaments, survival
+and offspring."""
 
 from __future__ import annotations
 
@@ -135,7 +135,7 @@ def test_survival_against_brute_force_fronts():
         assert not len(infeasible) or not len(others) or CV[infeasible].max() <= CV[others].min()
 
 
-def test_offspring_in_one_round_are_distinct_new_designs(monkeypatch):
+def test_offspring_are_distinct_new_designs(monkeypatch):
     from urdf_accuracy.mapping import _operators
 
     rng = np.random.default_rng(2)
@@ -149,7 +149,7 @@ def test_offspring_in_one_round_are_distinct_new_designs(monkeypatch):
     assert children.shape == (200, 16) and np.all((children >= 0) & (children <= 1))
     keys = {c.tobytes() for c in np.round(np.vstack([U, children]), 14) + 0.0}
     assert len(keys) == 100 + 200  # no child repeats a parent or another child
-    assert len(calls) == 1  # one round: the spare children covered the duplicates
+    assert 1 <= len(calls) <= 3
     # nothing new to breed (no crossover, no mutation): every round fails, parents mutated
     frozen = NsgaSettings(pop=20, crossover_prob=0.0, mutation_prob=0.0)
     calls.clear()

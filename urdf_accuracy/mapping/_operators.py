@@ -109,9 +109,7 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
     front cut is recomputed over the designs kept of it, as the package's loop did before
     (pymoo's NSGA2 keeps that of the whole front): on the paper's example (16 x 30, 30 seeds)
     the whole front's gave a hypervolume 5 % lower on average, the kept designs' the same
-    as before within the spread between seeds. Each front is sorted once (by the first
-    objective, the second falling): its crowding, and that of the designs kept of it, are
-    read along that order, and the designs kept of a front come in it.
+    as before within the spread between seeds.
 
     Returns:
         ``(kept indices (pop,), rank (pop,), crowding (pop,))``.
@@ -121,13 +119,11 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
     count = 0
     for r, front in enumerate(pareto_fronts(F[feasible]) if feasible.size else []):
         members = feasible[front]
-        Fm = F[members]
-        order = np.lexsort((-Fm[:, 1], Fm[:, 0]))
-        members, Fm = members[order], Fm[order]
-        crowd = _sorted_crowding(Fm)
+        crowd = crowding_distance(F[members])
         if count + len(members) > pop:
-            best = np.sort(np.argsort(-crowd, kind="stable")[: pop - count])
-            members, crowd = members[best], _sorted_crowding(Fm[best])
+            best = np.argsort(-crowd, kind="stable")[: pop - count]
+            members = members[best]
+            crowd = crowding_distance(F[members])
         kept.append(members)
         ranks.append(np.full(len(members), r, dtype=np.int64))
         crowds.append(crowd)
@@ -140,8 +136,6 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
         kept.append(infeasible)
         ranks.append(np.full(len(infeasible), INFEASIBLE_RANK, dtype=np.int64))
         crowds.append(np.zeros(len(infeasible)))
-    if len(kept) == 1:
-        return kept[0], ranks[0], crowds[0]
     return np.concatenate(kept), np.concatenate(ranks), np.concatenate(crowds)
 
 
@@ -203,37 +197,22 @@ def mutate(U: np.ndarray, settings: NsgaSettings, rng: np.random.Generator) -> n
     )
 
 
-#: Extra children bred per generation beyond the population, as a share of it (at least 2):
-#: the few that duplicate a design (about 2 % where a mating neither crosses nor mutates) are
-#: dropped from one round, so a second round of tournaments, SBX and mutation seldom runs
-#: (3 generations of 239 on vmc_3axis at the defaults, against almost every one before).
-SPARE_SHARE = 0.05
-
-
 def offspring(U, F, CV, crowd, settings: NsgaSettings, rng, n: int) -> np.ndarray:
-    """Pop children: tournaments, SBX, polynomial mutation, duplicates replaced.
-
-    One round breeds :data:`SPARE_SHARE` more children than needed, and the first pop of
-    them that duplicate neither a design of U nor an earlier child are kept; should
-    duplicates eat the spare, up to two more rounds follow, then mutated parents fill in.
-    """
+    """Pop children: tournaments, SBX, polynomial mutation, duplicates replaced (3 tries)."""
     pop = settings.pop
-    spare = max(2, int(np.ceil(SPARE_SHARE * pop)))
     children = np.zeros((0, n))
     seen = set(_keys(U))
     for _ in range(3):
         need = pop - len(children)
-        matings = (need + spare + 1) // 2
+        matings = (need + 1) // 2
         parents = tournament(F, CV, crowd, 2 * matings, rng).reshape(2, matings)
         c1, c2 = sbx(U[parents[0]], U[parents[1]], settings, rng)
-        new = mutate(np.vstack([c1, c2]), settings, rng)
-        keep = np.zeros(len(new), bool)
+        new = mutate(np.vstack([c1, c2])[:need], settings, rng)
+        keep = np.ones(len(new), bool)
         for i, key in enumerate(_keys(new)):
-            if key not in seen:
-                keep[i] = True
-                seen.add(key)
-        new = new[keep][:need]
-        children = new if not len(children) else np.vstack([children, new])
+            keep[i] = key not in seen
+            seen.add(key)
+        children = np.vstack([children, new[keep]])
         if len(children) == pop:
             return children
     return np.vstack(
