@@ -82,7 +82,7 @@ def _many(T, rows, limits, steps, values, caps) -> None:
     above, below = V > C, V < C
     position = np.zeros(pop, dtype=np.intp)  # each design's next step
     later = np.arange(steps.shape[0])[None, :]
-    live = np.arange(pop)
+    everyone = live = np.arange(pop)
     while len(live):
         # A step moves when its tolerance is below its bound and no row at its limit loads
         # it, or above its bound (down to it); a design's steps between two that move
@@ -95,21 +95,34 @@ def _many(T, rows, limits, steps, values, caps) -> None:
         if not len(live):
             break
         j = can[some].argmax(axis=1)
-        k, was, cap = orders[live, j], V[live, j], C[live, j]
-        column, limit, now = columns[k], limits[live], load[live]
+        whole = 4 * len(live) >= 3 * pop  # most designs move: whole arrays, no gathers
+        if whole:  # the others are held (a step of 0: the same loads)
+            held = np.ones(pop, bool)
+            held[live] = False
+            at_step = np.zeros(pop, dtype=np.intp)
+            at_step[live] = j
+            k, was, cap = (a[everyone, at_step] for a in (orders, V, C))
+            column, limit, now = columns[k], limits, load
+        else:
+            k, was, cap = orders[live, j], V[live, j], C[live, j]
+            column, limit, now = columns[k], limits[live], load[live]
         room = np.maximum(limit - now, 0.0)
         room /= column
         step = np.fmin.reduce(room, axis=1, initial=np.inf)
         new = np.minimum(was + step, cap)
+        if whole:
+            new[held] = was[held]
         now += (new - was)[:, None] * column  # + 0 where it did not move: the same loads
-        load[live] = now
+        if not whole:
+            load[live] = now
         at_limit = (limit - now) <= 0
-        changed, row = np.nonzero(at_limit != tight[live])  # rows reaching (leaving) it
-        if len(changed):
+        changed, row = np.nonzero(at_limit != (tight if whole else tight[live]))
+        if len(changed):  # rows reaching (leaving) their limit
+            index = changed if whole else live[changed]
             sign = np.where(at_limit[changed, row], 1.0, -1.0)
-            np.add.at(blocked, live[changed], sign[:, None] * loads[row])
-            tight[live[changed], row] = at_limit[changed, row]
-        V[live, j] = new
+            np.add.at(blocked, index, sign[:, None] * loads[row])
+            tight[index, row] = at_limit[changed, row]
+        V[live, j] = new[live] if whole else new
         position[live] = j + 1
 
 
