@@ -83,7 +83,9 @@ def crowding_distance(F: np.ndarray) -> np.ndarray:
     if n <= 2:
         return np.full(n, np.inf)
     order = np.lexsort((-F[:, 1], F[:, 0]))
-    return _sorted_crowding(F[order])[np.argsort(order)]
+    out = np.empty(n)
+    out[order] = _sorted_crowding(F[order])  # back to the points' order
+    return out
 
 
 def _sorted_crowding(F: np.ndarray) -> np.ndarray:
