@@ -45,6 +45,12 @@ PREVIOUS_CLI = (
     " a.run_nsga = lambda f, s, progress=None: p.previous_run_nsga(f, s);"
     " from urdf_accuracy.cli import main; sys.exit(main(sys.argv[1:]))"
 )
+#: The loop before issue 18 item 5 swapped into the same command line.
+PREVIOUS_LOOP_CLI = (
+    "import sys; sys.path.insert(0, {bench!r}); import _previous_loop as p;"
+    " p.previous_loop().__enter__();"
+    " from urdf_accuracy.cli import main; sys.exit(main(sys.argv[1:]))"
+)
 
 
 def _timed(function, *args, repeats: int = 1):
@@ -125,15 +131,23 @@ def _hypervolumes(formulation, runs) -> list[float]:
 
 
 def whole_process(runs: int = 3) -> None:
-    """``urdf-accuracy map robots/vmc_3axis.urdf --target 20um``, median of runs, both loops."""
+    """``urdf-accuracy map robots/vmc_3axis.urdf --target 20um``, median of runs, the loops.
+
+    The previous hand-written loop, the loop before issue 18 item 5 and the shipped one,
+    each swapped into the same command line.
+    """
     command = ["map", "robots/vmc_3axis.urdf", "--target", "20um", "--quiet"]
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     shipped = [sys.executable, "-m", "urdf_accuracy", *command]
     previous = [sys.executable, "-c",
                 PREVIOUS_CLI.format(bench=str(Path(__file__).resolve().parent)), *command]  # fmt: skip
+    before_item5 = [sys.executable, "-c",
+                    PREVIOUS_LOOP_CLI.format(bench=str(Path(__file__).resolve().parent)),
+                    *command]  # fmt: skip
     bare = [sys.executable, "-c", "import numpy"]
     figures, cpus = {}, {}
     for label, argv in (("python -c 'import numpy'", bare), ("previous loop", previous),
+                        ("loop before issue 18 item 5", before_item5),
                         ("shipped", shipped)):  # fmt: skip
         times, cpu = [], []
         for _ in range(runs):
@@ -148,7 +162,8 @@ def whole_process(runs: int = 3) -> None:
         f"   whole process, {' '.join(command[:4])}, median of {runs}: "
         + ", ".join(f"{k} {cpus[k]:.2f} s CPU ({figures[k]:.2f} s wall)" for k in figures)
         + f"; shipped / previous {cpus['shipped'] / cpus['previous loop']:.2f}x CPU, "
-        f"{figures['shipped'] / figures['previous loop']:.2f}x wall",
+        f"{figures['shipped'] / figures['previous loop']:.2f}x wall; shipped / before item 5 "
+        f"{cpus['shipped'] / cpus['loop before issue 18 item 5']:.2f}x CPU",
         flush=True,
     )
 
