@@ -13,11 +13,13 @@ against a loop over designs and rows):
   room is a few elementwise minima rather than a reduction over a handful per design;
 - many rows: most steps cannot move (in a repair, about 9 of 10: a row that loads the
   tolerance is already at its limit), so the kernel keeps, per design and tolerance, the
-  count of rows at or over their limit that load it (a 0/1 matrix product, exact), and
-  takes each design straight to its next step that can move (neither so blocked nor at its
-  bound): the steps in between change nothing in the loop as written (their step is 0, the
-  loads stay, so does what blocks the design). One pass moves every design by one such
-  step, so a call costs as many passes as the most moves of one design, not K.
+  count of rows at or over their limit that load it (built from the few rows at their limit,
+  updated by the rows that reach or leave it: exact), and takes each design straight to its
+  next step that can move (neither so blocked nor at its bound): the steps in between
+  change nothing in the loop as written (their step is 0, the loads stay, so does what
+  blocks the design). One pass moves every design by one such step, so a call costs as many
+  passes as the most moves of one design, not K; while most designs move, a pass works on
+  the whole arrays (the others held at a step of 0) rather than gathering the movers.
 """
 
 from __future__ import annotations
