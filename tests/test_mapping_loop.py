@@ -155,3 +155,21 @@ def test_offspring_are_distinct_new_designs(monkeypatch):
     calls.clear()
     same = offspring(U[:20], F[:20], np.zeros(20), np.ones(20), frozen, rng, 16)
     assert same.shape == (20, 16) and len(calls) == 3
+
+
+def test_fresh_designs_against_a_set_of_byte_keys():
+    from urdf_accuracy.mapping._operators import _fresh
+
+    rng = np.random.default_rng(9)
+    known = np.round(rng.random((40, 3)), 1)
+    new = np.vstack([known[:5], np.round(rng.random((30, 3)), 1), -0.0 * known[:1]])
+    new[-2] = new[-3] + 1e-16  # equal once rounded to 1e-14
+    new = np.vstack([new, np.zeros((1, 3))])  # 0 and -0 are one design
+    seen = {(np.round(k, 14) + 0.0).tobytes() for k in known}
+    expected = []
+    for row in new:
+        key = (np.round(row, 14) + 0.0).tobytes()
+        expected.append(key not in seen)
+        seen.add(key)
+    assert np.array_equal(_fresh(known, new), expected)
+    assert not all(expected) and any(expected)

@@ -203,18 +203,13 @@ def offspring(U, F, CV, crowd, settings: NsgaSettings, rng, n: int) -> np.ndarra
     """Pop children: tournaments, SBX, polynomial mutation, duplicates replaced (3 tries)."""
     pop = settings.pop
     children = np.zeros((0, n))
-    seen = set(_keys(U))
     for _ in range(3):
         need = pop - len(children)
         matings = (need + 1) // 2
         parents = tournament(F, CV, crowd, 2 * matings, rng).reshape(2, matings)
         c1, c2 = sbx(U[parents[0]], U[parents[1]], settings, rng)
         new = mutate(np.vstack([c1, c2])[:need], settings, rng)
-        keep = np.ones(len(new), bool)
-        for i, key in enumerate(_keys(new)):
-            keep[i] = key not in seen
-            seen.add(key)
-        children = np.vstack([children, new[keep]])
+        children = np.vstack([children, new[_fresh(np.vstack([U, children]), new)]])
         if len(children) == pop:
             return children
     return np.vstack(
@@ -222,8 +217,14 @@ def offspring(U, F, CV, crowd, settings: NsgaSettings, rng, n: int) -> np.ndarra
     )
 
 
-def _keys(U: np.ndarray) -> list[bytes]:
-    """Each design's identity for duplicate elimination (rounded to 1e-14; -0 is 0)."""
-    data = (np.round(U, 14) + 0.0).tobytes()
-    width = U.shape[1] * 8
-    return [data[i : i + width] for i in range(0, len(data), width)]
+def _fresh(known: np.ndarray, new: np.ndarray) -> np.ndarray:
+    """Which new designs duplicate neither a known one nor an earlier new one, (len(new),).
+
+    A design's identity is its values rounded to 1e-14 (-0 is 0), compared byte for byte:
+    one sort of the rows as bytes, each distinct row's first occurrence kept.
+    """
+    rows = np.round(np.vstack([known, new]), 14) + 0.0
+    keys = np.ascontiguousarray(rows).view(np.dtype((np.void, rows.shape[1] * 8))).ravel()
+    first = np.zeros(len(rows), bool)
+    first[np.unique(keys, return_index=True)[1]] = True
+    return first[len(known) :]
