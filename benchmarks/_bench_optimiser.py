@@ -168,17 +168,19 @@ def whole_process(runs: int = 3) -> None:
     )
 
 
-def floors(seeds: int = 1) -> None:
+def floors(seeds: int = 1, repeats: int = 2) -> None:
     """Each bundled machine's map in-process against its floor (Jacobians + evaluations).
 
     Beside the shipped loop, the loop before issue 18 item 5 (``_previous_loop.py``,
-    swapped into the package for the run): CPU s of one run (the mean over the seeds),
-    hypervolume ratio and gap of the cheapest design to the exact optimum at the target
-    (means over the seeds 0 .. seeds - 1).
+    swapped into the package for the run): CPU s of a run (per seed the least of ``repeats``
+    runs, the two loops alternating; the mean over the seeds), hypervolume ratio and gap of
+    the cheapest design to the exact optimum at the target (means over the seeds 0 ..
+    seeds - 1).
     """
     print("   in-process map at the defaults (target 20 um) against its floor (Jacobians of "
           "every pose + every evaluation, pop x gen designs in batches of pop), CPU s; the "
-          f"loop before issue 18 item 5 beside the shipped one, means over {seeds} seed(s):")  # fmt: skip
+          f"loop before issue 18 item 5 beside the shipped one, means over {seeds} seed(s), the "
+          f"least of {repeats} runs each:")  # fmt: skip
     for name in BUNDLED:
         m = ua.load_machine(ROBOTS / f"{name}.urdf")
         with threadpool_limits(1, "blas"):
@@ -191,19 +193,26 @@ def floors(seeds: int = 1) -> None:
             for _ in range(f.default_gen):
                 f.evaluate(X)
             floor = time.process_time() - start
-        cells, cpus = [], []
-        for label, swap in (("previous loop", previous_loop), ("shipped", contextlib.nullcontext)):
-            cpu, hv, gap = [], [], []
-            for seed in range(seeds):
-                with swap():
-                    start = time.process_time()
-                    result = ua.map_accuracy(m, target="20um", seed=seed)
-                    cpu.append(time.process_time() - start)
-                hv.append(result.hypervolume_ratio)
-                gap.append(result.exact_at_target["gap_percent"])
-            cpus.append(np.mean(cpu))
-            cells.append(f"{label} {cpus[-1]:.2f} s, {cpus[-1] / floor:.0f}x, HV "
-                         f"{np.mean(hv):.4f}, cheapest +{np.mean(gap):.2f} %")  # fmt: skip
+        loops = (("previous loop", previous_loop), ("shipped", contextlib.nullcontext))
+        cpu = {label: np.full(seeds, np.inf) for label, _ in loops}
+        hv, gap = {label: [] for label, _ in loops}, {label: [] for label, _ in loops}
+        for seed in range(seeds):
+            for repeat in range(repeats):  # alternating, the least CPU of each
+                for label, swap in loops:
+                    with swap():
+                        start = time.process_time()
+                        result = ua.map_accuracy(m, target="20um", seed=seed)
+                        spent = time.process_time() - start
+                    cpu[label][seed] = min(cpu[label][seed], spent)
+                    if repeat == 0:
+                        hv[label].append(result.hypervolume_ratio)
+                        gap[label].append(result.exact_at_target["gap_percent"])
+        cpus = [float(np.mean(cpu[label])) for label, _ in loops]
+        cells = [
+            f"{label} {c:.2f} s, {c / floor:.0f}x, HV {np.mean(hv[label]):.4f}, cheapest "
+            f"+{np.mean(gap[label]):.2f} %"
+            for (label, _), c in zip(loops, cpus, strict=True)
+        ]
         print(
             f"     {name:18s} pop {f.default_pop} x {f.default_gen} gen: floor {floor:.3f} s; "
             + "; ".join(cells)
