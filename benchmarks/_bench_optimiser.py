@@ -1,7 +1,8 @@
 """The optimiser, side by side in one run: the previous hand-written NSGA-II loop
 (``_previous_nsga.py``), the shipped loop on pymoo's kernels, and pymoo's NSGA2 class through
 ``map_accuracy(algorithm=...)``; the whole ``map`` process; each bundled machine against its
-floor. Called by ``bench_mapping.py`` (``--optimiser`` runs this part only).
+floor, beside the loop before issue 18 item 5 (``_previous_loop.py``). Called by
+``bench_mapping.py`` (``--optimiser`` runs this part only; ``--floors`` the floors only).
 
 Times are CPU seconds of this process (``time.process_time``) and wall seconds; on a loaded
 machine the CPU figures are the steadier, and both sides of a ratio are measured in the same
@@ -10,6 +11,7 @@ run.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import resource
 import statistics
@@ -29,6 +31,7 @@ from urdf_accuracy.mapping._hypervolume import staircase_area
 from urdf_accuracy.mapping._nsga import run_nsga
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
+from _previous_loop import previous_loop
 from _previous_nsga import previous_run_nsga
 
 REPO = Path(__file__).resolve().parents[1]
@@ -40,6 +43,12 @@ PREVIOUS_CLI = (
     "import sys; sys.path.insert(0, {bench!r}); import _previous_nsga as p;"
     " import urdf_accuracy.mapping._api as a;"
     " a.run_nsga = lambda f, s, progress=None: p.previous_run_nsga(f, s);"
+    " from urdf_accuracy.cli import main; sys.exit(main(sys.argv[1:]))"
+)
+#: The loop before issue 18 item 5 swapped into the same command line.
+PREVIOUS_LOOP_CLI = (
+    "import sys; sys.path.insert(0, {bench!r}); import _previous_loop as p;"
+    " p.previous_loop().__enter__();"
     " from urdf_accuracy.cli import main; sys.exit(main(sys.argv[1:]))"
 )
 
@@ -122,15 +131,23 @@ def _hypervolumes(formulation, runs) -> list[float]:
 
 
 def whole_process(runs: int = 3) -> None:
-    """``urdf-accuracy map robots/vmc_3axis.urdf --target 20um``, median of runs, both loops."""
+    """``urdf-accuracy map robots/vmc_3axis.urdf --target 20um``, median of runs, the loops.
+
+    The previous hand-written loop, the loop before issue 18 item 5 and the shipped one,
+    each swapped into the same command line.
+    """
     command = ["map", "robots/vmc_3axis.urdf", "--target", "20um", "--quiet"]
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     shipped = [sys.executable, "-m", "urdf_accuracy", *command]
     previous = [sys.executable, "-c",
                 PREVIOUS_CLI.format(bench=str(Path(__file__).resolve().parent)), *command]  # fmt: skip
+    before_item5 = [sys.executable, "-c",
+                    PREVIOUS_LOOP_CLI.format(bench=str(Path(__file__).resolve().parent)),
+                    *command]  # fmt: skip
     bare = [sys.executable, "-c", "import numpy"]
     figures, cpus = {}, {}
     for label, argv in (("python -c 'import numpy'", bare), ("previous loop", previous),
+                        ("loop before issue 18 item 5", before_item5),
                         ("shipped", shipped)):  # fmt: skip
         times, cpu = [], []
         for _ in range(runs):
@@ -145,15 +162,25 @@ def whole_process(runs: int = 3) -> None:
         f"   whole process, {' '.join(command[:4])}, median of {runs}: "
         + ", ".join(f"{k} {cpus[k]:.2f} s CPU ({figures[k]:.2f} s wall)" for k in figures)
         + f"; shipped / previous {cpus['shipped'] / cpus['previous loop']:.2f}x CPU, "
-        f"{figures['shipped'] / figures['previous loop']:.2f}x wall",
+        f"{figures['shipped'] / figures['previous loop']:.2f}x wall; shipped / before item 5 "
+        f"{cpus['shipped'] / cpus['loop before issue 18 item 5']:.2f}x CPU",
         flush=True,
     )
 
 
-def floors() -> None:
-    """Each bundled machine's map in-process against its floor (Jacobians + evaluations)."""
+def floors(seeds: int = 1, repeats: int = 2) -> None:
+    """Each bundled machine's map in-process against its floor (Jacobians + evaluations).
+
+    Beside the shipped loop, the loop before issue 18 item 5 (``_previous_loop.py``,
+    swapped into the package for the run): CPU s of a run (per seed the least of ``repeats``
+    runs, the two loops alternating; the mean over the seeds), hypervolume ratio and gap of
+    the cheapest design to the exact optimum at the target (means over the seeds 0 ..
+    seeds - 1).
+    """
     print("   in-process map at the defaults (target 20 um) against its floor (Jacobians of "
-          "every pose + every evaluation, pop x gen designs in batches of pop), CPU s:")  # fmt: skip
+          "every pose + every evaluation, pop x gen designs in batches of pop), CPU s; the "
+          f"loop before issue 18 item 5 beside the shipped one, means over {seeds} seed(s), the "
+          f"least of {repeats} runs each:")  # fmt: skip
     for name in BUNDLED:
         m = ua.load_machine(ROBOTS / f"{name}.urdf")
         with threadpool_limits(1, "blas"):
@@ -166,12 +193,29 @@ def floors() -> None:
             for _ in range(f.default_gen):
                 f.evaluate(X)
             floor = time.process_time() - start
-        start = time.process_time()
-        result = ua.map_accuracy(m, target="20um")
-        cpu = time.process_time() - start
+        loops = (("previous loop", previous_loop), ("shipped", contextlib.nullcontext))
+        cpu = {label: np.full(seeds, np.inf) for label, _ in loops}
+        hv, gap = {label: [] for label, _ in loops}, {label: [] for label, _ in loops}
+        for seed in range(seeds):
+            for repeat in range(repeats):  # alternating, the least CPU of each
+                for label, swap in loops:
+                    with swap():
+                        start = time.process_time()
+                        result = ua.map_accuracy(m, target="20um", seed=seed)
+                        spent = time.process_time() - start
+                    cpu[label][seed] = min(cpu[label][seed], spent)
+                    if repeat == 0:
+                        hv[label].append(result.hypervolume_ratio)
+                        gap[label].append(result.exact_at_target["gap_percent"])
+        cpus = [float(np.mean(cpu[label])) for label, _ in loops]
+        cells = [
+            f"{label} {c:.2f} s, {c / floor:.0f}x, HV {np.mean(hv[label]):.4f}, cheapest "
+            f"+{np.mean(gap[label]):.2f} %"
+            for (label, _), c in zip(loops, cpus, strict=True)
+        ]
         print(
-            f"     {name:18s} pop {f.default_pop} x {f.default_gen} gen: floor {floor:.3f} s, "
-            f"map {cpu:.2f} s ({result.wall_time:.2f} s wall), {cpu / floor:.0f}x the floor, HV "
-            f"{result.hypervolume_ratio:.4f}",
+            f"     {name:18s} pop {f.default_pop} x {f.default_gen} gen: floor {floor:.3f} s; "
+            + "; ".join(cells)
+            + f"; shipped / previous {cpus[1] / cpus[0]:.2f}x",
             flush=True,
         )

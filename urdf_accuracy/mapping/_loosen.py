@@ -22,6 +22,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ._raise import raise_in_order
 from ._scan import RowScan
 
 
@@ -41,19 +42,7 @@ def raise_tolerances(
     Returns:
         The raised designs, shape (pop, N) (a new array).
     """
-    T = np.array(T, dtype=float)
-    load = T @ rows.T
-    everyone = np.arange(len(T))
-    for j in range(orders.shape[1]):
-        k = orders[:, j]
-        column = rows[:, k].T  # (pop, R)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            room = np.where(column > 0, (limits - load) / column, np.inf)
-        step = np.clip(room.min(axis=1, initial=np.inf), 0.0, None)
-        new = np.minimum(T[everyone, k] + step, upper[k])
-        load += (new - T[everyone, k])[:, None] * column
-        T[everyone, k] = new
-    return T
+    return raise_in_order(T, rows, limits, orders, upper)  # the kernel: see ._raise
 
 
 def loosen_active(

@@ -83,7 +83,9 @@ def crowding_distance(F: np.ndarray) -> np.ndarray:
     if n <= 2:
         return np.full(n, np.inf)
     order = np.lexsort((-F[:, 1], F[:, 0]))
-    return _sorted_crowding(F[order])[np.argsort(order)]
+    out = np.empty(n)
+    out[order] = _sorted_crowding(F[order])  # back to the points' order
+    return out
 
 
 def _sorted_crowding(F: np.ndarray) -> np.ndarray:
@@ -148,13 +150,19 @@ def tournament(F, CV, crowd, n: int, rng: np.random.Generator) -> np.ndarray:
     size = len(F)
     a, b = rng.integers(0, size, n), rng.integers(0, size, n)
     coin = rng.random(n) < 0.5
-    either = (CV[a] > 0) | (CV[b] > 0)
-    by_cv = np.where(CV[a] < CV[b], a, np.where(CV[b] < CV[a], b, np.where(coin, a, b)))
-    a_dom = np.all(F[a] <= F[b], axis=1) & np.any(F[a] < F[b], axis=1)
-    b_dom = np.all(F[b] <= F[a], axis=1) & np.any(F[b] < F[a], axis=1)
-    by_crowd = np.where(
-        crowd[a] > crowd[b], a, np.where(crowd[b] > crowd[a], b, np.where(coin, a, b))
-    )
+    tie = np.where(coin, a, b)
+    cv_a, cv_b = CV[a], CV[b]
+    either = (cv_a > 0) | (cv_b > 0)
+    by_cv = np.where(cv_a < cv_b, a, np.where(cv_b < cv_a, b, tie))
+    if F.shape[1] == 2:  # the objectives one at a time: elementwise, no reduction over 2
+        f0a, f0b, f1a, f1b = F[a, 0], F[b, 0], F[a, 1], F[b, 1]
+        a_dom = (f0a <= f0b) & (f1a <= f1b) & ((f0a < f0b) | (f1a < f1b))
+        b_dom = (f0b <= f0a) & (f1b <= f1a) & ((f0b < f0a) | (f1b < f1a))
+    else:
+        a_dom = np.all(F[a] <= F[b], axis=1) & np.any(F[a] < F[b], axis=1)
+        b_dom = np.all(F[b] <= F[a], axis=1) & np.any(F[b] < F[a], axis=1)
+    crowd_a, crowd_b = crowd[a], crowd[b]
+    by_crowd = np.where(crowd_a > crowd_b, a, np.where(crowd_b > crowd_a, b, tie))
     by_dom = np.where(a_dom, a, np.where(b_dom, b, by_crowd))
     return np.where(either, by_cv, by_dom)
 
@@ -195,18 +203,13 @@ def offspring(U, F, CV, crowd, settings: NsgaSettings, rng, n: int) -> np.ndarra
     """Pop children: tournaments, SBX, polynomial mutation, duplicates replaced (3 tries)."""
     pop = settings.pop
     children = np.zeros((0, n))
-    seen = set(_keys(U))
     for _ in range(3):
         need = pop - len(children)
         matings = (need + 1) // 2
         parents = tournament(F, CV, crowd, 2 * matings, rng).reshape(2, matings)
         c1, c2 = sbx(U[parents[0]], U[parents[1]], settings, rng)
         new = mutate(np.vstack([c1, c2])[:need], settings, rng)
-        keep = np.ones(len(new), bool)
-        for i, key in enumerate(_keys(new)):
-            keep[i] = key not in seen
-            seen.add(key)
-        children = np.vstack([children, new[keep]])
+        children = np.vstack([children, new[_fresh(np.vstack([U, children]), new)]])
         if len(children) == pop:
             return children
     return np.vstack(
@@ -214,8 +217,14 @@ def offspring(U, F, CV, crowd, settings: NsgaSettings, rng, n: int) -> np.ndarra
     )
 
 
-def _keys(U: np.ndarray) -> list[bytes]:
-    """Each design's identity for duplicate elimination (rounded to 1e-14; -0 is 0)."""
-    data = (np.round(U, 14) + 0.0).tobytes()
-    width = U.shape[1] * 8
-    return [data[i : i + width] for i in range(0, len(data), width)]
+def _fresh(known: np.ndarray, new: np.ndarray) -> np.ndarray:
+    """Which new designs duplicate neither a known one nor an earlier new one, (len(new),).
+
+    A design's identity is its values rounded to 1e-14 (-0 is 0), compared byte for byte:
+    one sort of the rows as bytes, each distinct row's first occurrence kept.
+    """
+    rows = np.round(np.vstack([known, new]), 14) + 0.0
+    keys = np.ascontiguousarray(rows).view(np.dtype((np.void, rows.shape[1] * 8))).ravel()
+    first = np.zeros(len(rows), bool)
+    first[np.unique(keys, return_index=True)[1]] = True
+    return first[len(known) :]
