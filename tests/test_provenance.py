@@ -13,7 +13,7 @@ import pytest
 from test_schemas import validate
 
 import urdf_accuracy as ua
-from urdf_accuracy import _provenance
+from urdf_accuracy import _provenance, mapping
 from urdf_accuracy._fingerprint import fingerprint, machine_model, model_difference
 from urdf_accuracy.cli import main
 from urdf_accuracy.exceptions import MachineMismatchError, MachineMismatchWarning
@@ -161,3 +161,54 @@ def test_json_outputs_carry_schema_version_and_provenance(capsys):
     paths = [i["path"] for i in document["provenance"]["inputs"]]
     assert any(p.endswith("vmc_3axis_errors.toml") for p in paths)
     assert any(p.endswith("vmc_3axis.urdf") for p in paths)
+
+
+def test_result_written_from_python_records_the_machine(tmp_path, capsys):
+    shorter = ua.load_machine(XACRO, xacro_args={"x_travel": "0.3"})
+    result = ua.map_accuracy(shorter, target="20um", pop=16, gen=4, poses=3)
+    assert result.fingerprint == fingerprint(machine_model(shorter))
+    path = result.write(tmp_path / "api.json")
+    content = json.loads(path.read_text(encoding="utf-8"))
+    assert list(content)[:2] == ["generator", "schema_version"]
+    prov = content["provenance"]
+    validate(prov, "provenance")
+    assert prov["machine"] == _provenance.machine_record(shorter)
+    assert {"path": prov["inputs"][0]["path"], "sha256": _provenance.sha256_file(XACRO)} in (
+        prov["inputs"]
+    )
+    # read with the same machine model: accepted, the selected design's worst-case vertex
+    selected = np.array([result.selected.variables[p.name] for p in shorter.parameters])
+    for source in (path, result):
+        np.testing.assert_array_equal(np.abs(ua.errors_from_result(shorter, source)), selected)
+    # with another: refused in one line naming the difference, or used with a warning
+    here = ua.load_machine(VMC)
+    for source in (path, result):
+        with pytest.raises(MachineMismatchError) as caught:
+            ua.errors_from_result(here, source)
+        message = str(caught.value)
+        assert "made for another machine model: joint X: lower limit -0.15 m" in message
+        assert "\n" not in message
+    with pytest.warns(MachineMismatchWarning, match="used anyway"):
+        mapping.design_values(here, content, str(path), force=True)
+    # the command line reads the file as it reads its own
+    args = ["check", VMC, "--result", str(path), "--machines", "20"]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "joint X: lower limit -0.15 m" in err and "--force" in err
+    assert main([*args, "--force"]) == 0
+    assert "used anyway (--force)" in capsys.readouterr().err
+    same = ["check", XACRO, "--xacro-arg", "x_travel=0.3", "--result", str(path)]
+    assert main([*same, "--machines", "20"]) == 0
+    assert "warning" not in capsys.readouterr().err
+
+
+def test_result_of_a_formulation_in_memory_is_checked_too():
+    machine = ua.load_machine(VMC)
+    result = ua.map_accuracy(machine, target="20um", pop=16, gen=4, poses=3)
+    other = ua.load_machine(VMC, location_errors=True)
+    with pytest.raises(MachineMismatchError, match="error parameters"):
+        ua.errors_from_result(other, result)
+    bare = {k: v for k, v in result.to_dict().items() if k != "provenance"}
+    np.testing.assert_array_equal(
+        ua.errors_from_result(machine, bare), ua.errors_from_result(machine, result)
+    )

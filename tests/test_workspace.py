@@ -284,8 +284,20 @@ def test_chart_needs_a_result(tmp_path, capsys):
     assert not (tmp_path / "c.png").exists()
 
 
-def test_result_of_another_machine_is_refused(mapped, pallet, capsys):
-    _, _, path = mapped
+def test_result_of_another_machine_is_refused(mapped, pallet, capsys, tmp_path):
+    _, _, written = mapped
+    # written from Python, the result records its machine's fingerprint: refused first
+    with pytest.raises(
+        ua.exceptions.MachineMismatchError,
+        match="made for another machine model: name 'vmc_3axis' in the result's machine, "
+        "'pallet_changer' here",
+    ):
+        ua.workspace.read_allocation(pallet, written)
+    # a file without provenance (an older version's) is refused by its parameters
+    content = json.loads(written.read_text(encoding="utf-8"))
+    del content["provenance"]
+    path = tmp_path / "old.json"
+    path.write_text(json.dumps(content), encoding="utf-8")
     with pytest.raises(
         ua.exceptions.ResultFileError, match="not a parameter of machine 'pallet_changer'"
     ):

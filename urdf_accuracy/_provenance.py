@@ -18,7 +18,8 @@ naming the first difference) unless forced (``--force``: a :class:`MachineMismat
 
 The command line sets the context once per run (:func:`begin_command`, from ``cli.main``; the
 machine from ``machine_from_args``); from Python, the command is the interpreter's ``sys.argv``
-and the machine is given to :func:`record` where the writer knows it.
+and the machine is given to :func:`record` where the writer knows it (a mapping result carries
+its machine's :func:`machine_record` and :func:`machine_files` from ``map_accuracy`` on).
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ __all__ = [
     "check_machine",
     "end_command",
     "layouts_provenance_section",
+    "machine_files",
     "machine_record",
     "note_machine",
     "one_line_comment",
@@ -135,7 +137,8 @@ def _shown_path(path: str | os.PathLike) -> str:
         return path.as_posix()
 
 
-def _machine_files(machine) -> list[str]:
+def machine_files(machine) -> list[str]:
+    """The files a machine was read from that exist: URDF, sidecar, measured tables."""
     files = [getattr(machine, "path", None), getattr(machine, "sidecar", None)]
     for table in (getattr(machine, "tables", None) or {}).values():
         files += list(getattr(table, "paths", ()) or [getattr(table, "path", None)])
@@ -148,12 +151,18 @@ def machine_record(machine) -> dict[str, object]:
     return {"name": model["name"], "fingerprint": fingerprint(model), "model": model}
 
 
-def record(machine=None, inputs: Sequence[str | os.PathLike] = ()) -> dict[str, object]:
+def record(
+    machine=None,
+    inputs: Sequence[str | os.PathLike] = (),
+    recorded_machine: Mapping[str, object] | None = None,
+) -> dict[str, object]:
     """What makes a file now: version, UTC date, command, inputs with SHA-256, xacro args.
 
     Args:
         machine: The machine the file is about (default: the command line's, if any).
         inputs: Further input files (beside the command line's and the machine's own).
+        recorded_machine: The :func:`machine_record` of the file's machine, made earlier (a
+            mapping result's); it is recorded instead of ``machine``'s.
 
     Returns:
         The JSON-ready provenance (no None values, so that TOML holds it too).
@@ -167,7 +176,7 @@ def record(machine=None, inputs: Sequence[str | os.PathLike] = ()) -> dict[str, 
     seen: dict[str, str] = {}
     given = [
         *(_CONTEXT.get("inputs") or []),
-        *(_machine_files(machine) if machine else []),
+        *(machine_files(machine) if machine else []),
         *inputs,
     ]
     for path in given:
@@ -184,15 +193,23 @@ def record(machine=None, inputs: Sequence[str | os.PathLike] = ()) -> dict[str, 
         "inputs": [{"path": shown, "sha256": sha256_file(key)} for key, shown in seen.items()],
         "xacro_args": dict(_CONTEXT.get("xacro_args") or {}),
     }
-    if machine is not None:
+    if recorded_machine is not None:
+        out["machine"] = dict(recorded_machine)
+    elif machine is not None:
         out["machine"] = machine_record(machine)
     return out
 
 
-def stamp(document: object, machine=None) -> object:
+def stamp(
+    document: object,
+    machine=None,
+    inputs: Sequence[str | os.PathLike] = (),
+    recorded_machine: Mapping[str, object] | None = None,
+) -> object:
     """A JSON document with ``schema_version`` (first) and ``provenance`` (last) added.
 
-    A document that is not a mapping, or already has both, is returned as it is.
+    A document that is not a mapping, or already has both, is returned as it is; the
+    provenance is :func:`record`'s of ``machine``, ``inputs`` and ``recorded_machine``.
     """
     if not isinstance(document, Mapping):
         return document
@@ -202,7 +219,7 @@ def stamp(document: object, machine=None) -> object:
     out["schema_version"] = document.get("schema_version", SCHEMA_VERSION)
     out.update(document)
     if "provenance" not in out:
-        out["provenance"] = record(machine)
+        out["provenance"] = record(machine, inputs, recorded_machine)
     return out
 
 

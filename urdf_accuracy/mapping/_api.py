@@ -9,6 +9,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from .._provenance import machine_files, machine_record
 from ..exceptions import MappingConfigError
 from ..machine import Machine, load_machine
 from ._build import FORMULATIONS
@@ -22,7 +23,7 @@ from ._options import (
     check_levels,
     nsga_settings,
 )
-from ._result import MappingDesign, MappingResult, UnitAccuracy, knee_index
+from ._result import MappingDesign, MappingResult, UnitAccuracy
 
 #: Levels of the exact reference front by default.
 REFERENCE_LEVELS = 200
@@ -341,6 +342,8 @@ def run_mapping(
         explanation=explanation,
         wall_time=time.perf_counter() - start,
         details=details,
+        machine_record=machine_record(machine),
+        machine_files=tuple(machine_files(machine)),
         **extra,
     )
 
@@ -357,3 +360,22 @@ def _design(formulation: Formulation, x: np.ndarray) -> MappingDesign:
         measures={k: float(v[0]) for k, v in formulation.measures(x[None]).items()},
         units=tuple(UnitAccuracy(**row) for row in formulation.unit_table(x)),
     )
+
+
+def knee_index(F: np.ndarray) -> int:
+    """The knee of a two-objective front: the point farthest from the line of its extremes.
+
+    Objectives are normalised to [0, 1] first; a front of one or two points gives its first.
+    """
+    F = np.asarray(F, dtype=float)
+    if len(F) <= 2:
+        return 0
+    span = F.max(axis=0) - F.min(axis=0)
+    N = (F - F.min(axis=0)) / np.where(span > 0, span, 1.0)
+    a, b = N[np.argmin(N[:, 0])], N[np.argmax(N[:, 0])]
+    direction = b - a
+    length = np.linalg.norm(direction)
+    if length == 0:
+        return 0
+    distance = np.abs(direction[0] * (N[:, 1] - a[1]) - direction[1] * (N[:, 0] - a[0])) / length
+    return int(np.argmax(distance))

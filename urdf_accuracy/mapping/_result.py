@@ -13,6 +13,7 @@ import numpy as np
 
 from .._json import json_ready
 from .._outputs import CSV_MARK, GENERATOR, check_output, write_text
+from .._provenance import stamp
 from ._formulation import Explanation, ResultDetails, format_value, target_text
 
 
@@ -116,6 +117,11 @@ class MappingResult:
         details: What the formulation adds (the catalogue's
             :class:`~urdf_accuracy.mapping.CatalogueDetails`: grades, bill of parts,
             reference), merged into the JSON; or None.
+        machine_record: The machine model's ``{"name", "fingerprint", "model"}``
+            (:func:`urdf_accuracy._provenance.machine_record`), which :meth:`write` records, so
+            that the file is refused for another machine model; None: not known.
+        machine_files: The files the machine was read from (URDF, sidecar, tables), recorded
+            with their SHA-256 by :meth:`write`.
     """
 
     formulation: str
@@ -147,6 +153,13 @@ class MappingResult:
     )
     explanation: Explanation = field(default_factory=Explanation)
     details: ResultDetails | None = None
+    machine_record: dict[str, object] | None = None
+    machine_files: tuple[str, ...] = ()
+
+    @property
+    def fingerprint(self) -> str | None:
+        """The SHA-256 of the machine model the result was made for, or None."""
+        return None if self.machine_record is None else self.machine_record.get("fingerprint")
 
     @property
     def metric(self) -> str | None:
@@ -333,7 +346,9 @@ class MappingResult:
     def write(self, path: str | os.PathLike) -> Path:
         """Write the JSON (``.json``) or the CSV of the front (``.csv``) to a file.
 
-        A file urdf_accuracy wrote may be replaced; any other is not.
+        A file urdf_accuracy wrote may be replaced; any other is not. The JSON carries
+        ``schema_version`` and ``provenance`` with the machine's fingerprint, as the command
+        line's does: it is refused for another machine model.
 
         Raises:
             OutputFileError: The file ends in neither, its folder does not exist, or it
@@ -341,8 +356,14 @@ class MappingResult:
         """
         path = check_output(path, (".json", ".csv"), "output file")
         suffix = path.suffix.lower()
-        text = self.to_json() + "\n" if suffix == ".json" else self.to_csv()
-        return write_text(path, text)
+        if suffix == ".csv":
+            return write_text(path, self.to_csv())
+        document = stamp(
+            self.to_dict(), inputs=self.machine_files, recorded_machine=self.machine_record
+        )
+        return write_text(
+            path, json.dumps(document, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
+        )
 
     def plot(self, path: str | os.PathLike) -> Path:
         """Plot the front (with the reference and the paper's design where they apply)."""
@@ -373,22 +394,3 @@ def _merge(out: dict[str, object], extra: dict[str, object]) -> None:
             out[key] = [{**a, **b} for a, b in zip(here, value, strict=True)]
         else:
             out[key] = value
-
-
-def knee_index(F: np.ndarray) -> int:
-    """The knee of a two-objective front: the point farthest from the line of its extremes.
-
-    Objectives are normalised to [0, 1] first; a front of one or two points gives its first.
-    """
-    F = np.asarray(F, dtype=float)
-    if len(F) <= 2:
-        return 0
-    span = F.max(axis=0) - F.min(axis=0)
-    N = (F - F.min(axis=0)) / np.where(span > 0, span, 1.0)
-    a, b = N[np.argmin(N[:, 0])], N[np.argmax(N[:, 0])]
-    direction = b - a
-    length = np.linalg.norm(direction)
-    if length == 0:
-        return 0
-    distance = np.abs(direction[0] * (N[:, 1] - a[1]) - direction[1] * (N[:, 0] - a[0])) / length
-    return int(np.argmax(distance))

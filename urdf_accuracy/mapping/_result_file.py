@@ -27,6 +27,7 @@ from .._provenance import check_machine
 from ..exceptions import ResultFileError
 from ..kinematics import jacobian_and_tool_position, tool_point_jacobian
 from ..machine import Machine
+from ._result import MappingResult
 
 FORMULATIONS = ("paper", "tolerance", "catalogue")
 
@@ -150,14 +151,15 @@ def worst_case_vertex(
 
 def errors_from_result(
     machine: Machine,
-    result: Mapping[str, object] | str | os.PathLike,
+    result: MappingResult | Mapping[str, object] | str | os.PathLike,
     q: Mapping[str, object] | None = None,
 ) -> np.ndarray:
     """The errors to show for a mapping result's selected design, SI, shape (n,).
 
     Args:
         machine: The machine the result was computed for.
-        result: The result (a parsed JSON object) or the path of its JSON file.
+        result: The result (a :class:`MappingResult`, checked against its machine's
+            fingerprint as its file is; a parsed JSON object) or the path of its JSON file.
         q: The pose (``{joint: value}``), for the worst-case signs of ``tolerance``.
 
     Returns:
@@ -165,9 +167,13 @@ def errors_from_result(
 
     Raises:
         ResultFileError: See :func:`design_values`.
+        MachineMismatchError: The result was made for another machine model.
     """
     source = "the mapping result"
-    if not isinstance(result, Mapping):
+    if isinstance(result, MappingResult):
+        known = result.machine_record
+        result = {**result.to_dict(), **({"provenance": {"machine": known}} if known else {})}
+    elif not isinstance(result, Mapping):
         source = str(result)
         result = read_result_file(result)
     values, formulation = design_values(machine, result, source)
