@@ -63,7 +63,7 @@ def test_format():
 
 @pytest.mark.parametrize("unit", ["m", "rad"])
 def test_messages_format_amounts_as_format_quantity(unit):
-    # The exceptions format their amounts themselves (they come before _units); same text.
+    # The exceptions format their amounts with the leaf module _format's format_quantity.
     from urdf_accuracy._units import format_quantity
     from urdf_accuracy.exceptions import InfeasibleTarget
 
@@ -72,3 +72,19 @@ def test_messages_format_amounts_as_format_quantity(unit):
     for value in values:
         message = str(InfeasibleTarget("accuracy", value, value, unit))
         assert f"{format_quantity(value, kind, 6)} ({value:.6g} {unit})" in message
+
+
+def test_the_formatting_is_a_leaf_the_exceptions_share():
+    # _format imports nothing of the package, so exceptions -> _format and _units ->
+    # exceptions make no circle; the exceptions keep no table of units of their own.
+    from pathlib import Path
+
+    from test_layout import _imports
+
+    import urdf_accuracy
+
+    root = Path(urdf_accuracy.__file__).parent
+    assert _imports(root / "_format.py") == set()
+    work = root / "exceptions" / "_work.py"
+    assert "urdf_accuracy._format" in _imports(work)
+    assert "1e-6" not in work.read_text(encoding="utf-8")

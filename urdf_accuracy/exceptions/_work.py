@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import math
-
+from .._format import format_quantity
 from ._base import FileProblem, UrdfAccuracyError
 from ._machine import SidecarError
 
@@ -81,25 +80,12 @@ class InfeasibleTarget(UrdfAccuracyError):
         )
 
 
-#: The units of an amount in a message, largest first, as
-#: :func:`urdf_accuracy._units.format_quantity` picks them (the exceptions come before the
-#: units module, which raises them, so they format here; a test checks the two agree).
-_SCALES = {
-    "m": ((1.0, "m"), (1e-3, "mm"), (1e-6, "\u00b5m")),
-    "rad": ((1.0, "rad"), (1e-3, "mrad"), (1e-6, "\u00b5rad")),
-}
-
-
 def _amount(value: float, unit: str) -> str:
-    if unit in _SCALES:
-        if not math.isfinite(value):
-            shown = "inf" if value > 0 else str(value)
-        else:
-            scales = _SCALES[unit]
-            scale, name = next((s for s in scales if abs(value) >= s[0]), scales[-1])
-            shown = f"{value / scale:.6g} {name}"
-        return f"{shown} ({value:.6g} {unit})"
-    return f"{value:.6g} {unit}".rstrip()
+    """An amount in SI (``unit`` ``"m"`` or ``"rad"``) as every output prints it, SI beside."""
+    kind = {"m": "length", "rad": "angle"}.get(unit)
+    if kind is None:
+        return f"{value:.6g} {unit}".rstrip()
+    return f"{format_quantity(value, kind, 6)} ({value:.6g} {unit})"
 
 
 class OutputFileError(FileProblem):
