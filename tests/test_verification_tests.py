@@ -243,3 +243,30 @@ def test_cli_test_bad_options(capsys, tmp_path, extra, match):
     assert main(["test", str(VMC), "--errors", str(errors), *extra]) == 2
     err = capsys.readouterr().err
     assert err.startswith("urdf-accuracy: error: ") and match in err and err.count("\n") == 1
+
+
+def test_figures_print_in_um_without_exponents(tmp_path, capsys):
+    # Constant error motions: E is 0 to first order and the exact model's E is picometres
+    # (rounding and second order); the table prints every figure as a plain number of µm
+    # (0 below 1 pm), equal to the JSON's value to 4 significant figures.
+    machine = ua.load_machine(HEAD_TABLE, location_errors=True)
+    result = write_result(tmp_path / "map.json", machine, np.full(machine.n_parameters, 1e-6))
+    argv = ["test", str(HEAD_TABLE), "--location-errors", "--kind", "positioning", "--axes", "X"]
+    argv += ["--result", str(result), "--samples", "100"]
+    assert main([*argv, "--json"]) == 0
+    figures = {f["name"]: f for f in json.loads(capsys.readouterr().out)["figures"]}
+    assert figures["E"]["worst_case"] == 0.0 and 0 < figures["E"]["percentiles"]["p50"] < 1e-11
+    assert main(argv) == 0
+    lines = capsys.readouterr().out.splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("figure ")) + 2
+    for line in lines[start : start + len(figures)]:
+        name, cells = line[:7].strip(), line[7:].split()[:5]
+        figure = figures[name]
+        values = [figure["worst_case"], *(figure["percentiles"][k] for k in ("p50", "p95", "p99"))]
+        values.append(figure["percentiles"]["extreme"])
+        for cell, value in zip(cells, values, strict=True):
+            assert "e" not in cell.lower(), line
+            if abs(value) <= 1e-12:
+                assert cell == "0", line
+            else:
+                assert float(cell) == pytest.approx(value / 1e-6, rel=5e-4), line

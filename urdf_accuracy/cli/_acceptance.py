@@ -7,7 +7,7 @@ import json
 import math
 
 from .._outputs import check_output, write_text
-from .._units import parse_quantity
+from .._units import ZERO, format_number, parse_quantity
 from ..error_model import load_errors
 from ..exceptions import UrdfAccuracyError
 from ..verification import (
@@ -36,8 +36,11 @@ UM = 1e-6
 
 
 def _um(value: float, digits: int = 4) -> str:
-    """A length (m) in µm; below a femtometre (rounding) shown as 0."""
-    return f"{(0.0 if abs(value) < 1e-15 else value) / UM + 0.0:.{digits}g}"
+    """A length (m) in µm to ``digits`` figures; below 1 pm (rounding) 0; never an exponent."""
+    if abs(value) <= ZERO:
+        return "0"
+    text = f"{value / UM + 0.0:.{digits}g}"
+    return format_number(value / UM, digits, trim=True) if "e" in text else text
 
 
 _POINTS = {"positioning": 11, "circular": 360, "rtest": 37}
