@@ -281,3 +281,109 @@ def _worst(rows: Rows, T: np.ndarray) -> np.ndarray:
     if not len(rows.matrix):
         return np.zeros(np.shape(T)[:-1])
     return (np.asarray(T) @ rows.matrix.T).max(axis=-1)
+
+
+# --- The setup of a dense workspace before the batched Jacobians (issue 18 item 4) --------
+# Copied verbatim from urdf_accuracy/kinematics/_jacobian.py (jacobian_at, pose_jacobians)
+# and urdf_accuracy/mapping/_rows.py (prune) as they were before: one Pinocchio forward pass
+# and a Python loop per pose, and the exact pruning without the copies dropped first.
+
+_COMPONENT = {"dx": 0, "dy": 1, "dz": 2, "da": 3, "db": 4, "dg": 5}
+
+
+def previous_jacobian_at(state) -> np.ndarray:
+    """The error Jacobian at a pose's state, pose by pose (the previous ``jacobian_at``)."""
+    from urdf_accuracy.error_model import normalized_position, unit_position
+
+    machine, data, q = state.machine, state.data, state.q
+    model = machine.model
+    workpiece = state.workpiece
+    n = machine.n_units
+    J = np.zeros((6, len(machine.parameters)))
+    adjoints: dict[str, np.ndarray] = {}
+    for unit in machine.units:
+        sign = unit.sign
+        if sign:
+            adjoints[unit.name] = sign * workpiece.actInv(data.oMi[unit.joint_id]).action
+            J[:, 6 * unit.index : 6 * unit.index + 6] = adjoints[unit.name]
+    if len(machine.parameters) == 6 * n:
+        return J
+    before: dict[str, np.ndarray] = {}
+    normalized: dict[str, float] = {}
+    assembly = {a.name: a for a in machine.assembly_joints}
+    for p in machine.parameters[6 * n :]:
+        c = _COMPONENT[p.component]
+        if p.group == "assembly":
+            joint = assembly[p.unit]
+            if joint.sign:
+                J[:, p.index] = joint.sign * workpiece.actInv(data.oMf[joint.frame_id]).action[:, c]
+            continue
+        unit = machine.unit(p.unit)
+        if unit.name not in adjoints:
+            continue
+        if p.group == "location":
+            if unit.name not in before:
+                pre = data.oMi[model.parents[unit.joint_id]] * model.jointPlacements[unit.joint_id]
+                before[unit.name] = unit.sign * workpiece.actInv(pre).action
+            J[:, p.index] = before[unit.name][:, c]
+        else:  # polynomial
+            if unit.name not in normalized:
+                normalized[unit.name] = normalized_position(
+                    unit, unit_position(model, data, unit, q)
+                )
+            J[:, p.index] = adjoints[unit.name][:, c] * normalized[unit.name] ** p.degree
+    return J
+
+
+def previous_pose_jacobians(machine, poses) -> tuple[np.ndarray, np.ndarray]:
+    """Tool-point and orientation Jacobians, one forward pass per pose (the previous way)."""
+    from urdf_accuracy.kinematics import pose_state, tool_point_jacobian
+
+    n = len(machine.parameters)
+    Jp = np.empty((len(poses), 3, n))
+    Jw = np.empty((len(poses), 3, n))
+    data = machine.model.createData()
+    for i, pose in enumerate(poses):
+        state = pose_state(machine, pose, data)
+        J, p = previous_jacobian_at(state), state.tool_position
+        Jp[i] = tool_point_jacobian(J, p)
+        Jw[i] = J[3:, :]
+    return Jp, Jw
+
+
+def previous_exact_prune(matrix: np.ndarray) -> np.ndarray:
+    """The exact pruning as it was: every row, copies included, through the bitsets."""
+    from urdf_accuracy.mapping._rows import _dominated
+
+    matrix = np.asarray(matrix, dtype=float)
+    if len(matrix) == 0:
+        return np.zeros(0, dtype=int)
+    sums = matrix.sum(axis=1)
+    order = np.argsort(-sums, kind="stable")
+    dead = _dominated(matrix[order], sums[order])
+    return order[~dead]
+
+
+def previous_exact_rows_from_blocks(blocks: np.ndarray) -> Rows:
+    """Pruned rows of per-pose blocks (P, D, N), with :func:`previous_exact_prune`."""
+    P, D, N = blocks.shape
+    matrix = blocks.reshape(P * D, N)
+    pose = np.repeat(np.arange(P), D)
+    direction = np.tile(np.arange(D), P)
+    keep = previous_exact_prune(matrix)
+    return Rows(matrix[keep], pose[keep], direction[keep])
+
+
+class previous_setup:  # noqa: N801 (used as a context manager, like a function)
+    """Within it, the tolerance formulation is set up the previous way (the optimiser is not
+    changed): Jacobians pose by pose, the exact pruning without dropping the copies first."""
+
+    def __enter__(self):
+        self.saved = _tolerance.pose_jacobians, _tolerance.rows_from_blocks
+        _tolerance.pose_jacobians = previous_pose_jacobians
+        _tolerance.rows_from_blocks = previous_exact_rows_from_blocks
+        return self
+
+    def __exit__(self, *exc):
+        _tolerance.pose_jacobians, _tolerance.rows_from_blocks = self.saved
+        return False

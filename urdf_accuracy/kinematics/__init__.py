@@ -14,11 +14,9 @@ from ._batch import (
 )
 from ._jacobian import (
     error_jacobian,
-    error_jacobians,
     jacobian_and_tool_position,
     jacobian_at,
     measured_error_twist,
-    pose_jacobians,
     tool_point_jacobian,
 )
 from ._perturbed import (
@@ -28,6 +26,7 @@ from ._perturbed import (
     perturbed_tool_placement,
     tool_placement,
 )
+from ._poses import configurations, error_jacobians, pose_jacobians
 from ._screw import ErrorScrew, screw_from_twist, twist_from_screw
 from ._state import PoseState, pose_state
 from ._vectorized import batch_deviations, batch_jacobians, batch_known_motions
@@ -41,6 +40,7 @@ __all__ = [
     "batch_deviations",
     "batch_jacobians",
     "batch_known_motions",
+    "configurations",
     "error_jacobian",
     "error_jacobians",
     "error_twist",

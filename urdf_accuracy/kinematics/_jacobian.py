@@ -29,12 +29,12 @@ interpolated values to the units' error motions at every pose, and
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 
 import numpy as np
 
 from ..error_model import normalized_position, unit_position
-from ..machine import Machine
+from ..machine import Machine, MetaActionUnit
 from ._so3 import skew
 from ._state import PoseState, pose_state
 
@@ -84,55 +84,94 @@ def error_jacobian(
 
 def jacobian_at(state: PoseState) -> np.ndarray:
     """The error Jacobian at a pose's state; see :func:`error_jacobian`."""
-    machine, data, q = state.machine, state.data, state.q
-    model = machine.model
-    workpiece = state.workpiece
+    return assemble_jacobian(state.machine, _PoseFrames(state))[0]
+
+
+class _PoseFrames:
+    """The action matrices of one pose's frames in the workpiece frame, from Pinocchio's data.
+
+    The one-pose source of :func:`assemble_jacobian` (the batched one is in
+    :mod:`._vectorized`); every method returns a leading batch axis of length 1.
+    """
+
+    count = 1
+
+    def __init__(self, state: PoseState):
+        self.state = state
+        self.workpiece = state.workpiece
+
+    def after(self, joint_id: int) -> np.ndarray:
+        """``Ad(wMj)`` of a joint after its motion, shape (1, 6, 6)."""
+        return self.workpiece.actInv(self.state.data.oMi[joint_id]).action[None]
+
+    def before(self, joint_id: int) -> np.ndarray:
+        """``Ad(wM_parent M_j)`` of a joint before its motion, shape (1, 6, 6)."""
+        model, data = self.state.machine.model, self.state.data
+        pre = data.oMi[model.parents[joint_id]] * model.jointPlacements[joint_id]
+        return self.workpiece.actInv(pre).action[None]
+
+    def frame(self, frame_id: int) -> np.ndarray:
+        """``Ad(wMf)`` of a Pinocchio frame, shape (1, 6, 6)."""
+        return self.workpiece.actInv(self.state.data.oMf[frame_id]).action[None]
+
+    def position(self, unit: MetaActionUnit) -> np.ndarray:
+        """The unit's position (m or rad), shape (1,)."""
+        model, state = self.state.machine.model, self.state
+        return np.array([unit_position(model, state.data, unit, state.q)])
+
+
+def assemble_jacobian(machine: Machine, frames) -> np.ndarray:
+    """Error Jacobians of a batch of poses from their frames' adjoints, group by group.
+
+    The one code path of the Jacobian's columns (see the module docstring for each group),
+    for one pose (:func:`jacobian_at`) and for a batch
+    (:func:`urdf_accuracy.kinematics.batch_jacobians`).
+
+    Args:
+        machine: The machine.
+        frames: The poses' frames: ``count`` (P), ``after(joint_id)``, ``before(joint_id)``
+            and ``frame(frame_id)`` (action matrices in the workpiece frame, shape
+            (P, 6, 6)), ``position(unit)`` (m or rad, shape (P,)).
+
+    Returns:
+        Shape (P, 6, len(machine.parameters)), rows ``(v, w)`` in workpiece coordinates.
+    """
     n = machine.n_units
-    J = np.zeros((6, len(machine.parameters)))
+    J = np.zeros((frames.count, 6, len(machine.parameters)))
     adjoints: dict[str, np.ndarray] = {}
     for unit in machine.units:
-        sign = unit.sign
-        if sign:
-            adjoints[unit.name] = sign * workpiece.actInv(data.oMi[unit.joint_id]).action
-            J[:, 6 * unit.index : 6 * unit.index + 6] = adjoints[unit.name]
+        if unit.sign:
+            adjoints[unit.name] = unit.sign * frames.after(unit.joint_id)
+            J[:, :, 6 * unit.index : 6 * unit.index + 6] = adjoints[unit.name]
     if len(machine.parameters) == 6 * n:
         return J
     before: dict[str, np.ndarray] = {}
-    normalized: dict[str, float] = {}
+    normalized: dict[str, np.ndarray] = {}
+    fixed: dict[str, np.ndarray] = {}
     assembly = {a.name: a for a in machine.assembly_joints}
     for p in machine.parameters[6 * n :]:
         c = _COMPONENT[p.component]
         if p.group == "assembly":
             joint = assembly[p.unit]
             if joint.sign:
-                J[:, p.index] = joint.sign * workpiece.actInv(data.oMf[joint.frame_id]).action[:, c]
+                if joint.name not in fixed:
+                    fixed[joint.name] = joint.sign * frames.frame(joint.frame_id)
+                J[:, :, p.index] = fixed[joint.name][:, :, c]
             continue
         unit = machine.unit(p.unit)
         if unit.name not in adjoints:
             continue
         if p.group == "location":
             if unit.name not in before:
-                pre = data.oMi[model.parents[unit.joint_id]] * model.jointPlacements[unit.joint_id]
-                before[unit.name] = unit.sign * workpiece.actInv(pre).action
-            J[:, p.index] = before[unit.name][:, c]
+                before[unit.name] = unit.sign * frames.before(unit.joint_id)
+            J[:, :, p.index] = before[unit.name][:, :, c]
         else:  # polynomial
             if unit.name not in normalized:
-                normalized[unit.name] = normalized_position(
-                    unit, unit_position(model, data, unit, q)
-                )
-            J[:, p.index] = adjoints[unit.name][:, c] * normalized[unit.name] ** p.degree
+                normalized[unit.name] = normalized_position(unit, frames.position(unit))
+            J[:, :, p.index] = (
+                adjoints[unit.name][:, :, c] * (normalized[unit.name] ** p.degree)[:, None]
+            )
     return J
-
-
-def error_jacobians(
-    machine: Machine, poses: Sequence[np.ndarray | Mapping[str, object]]
-) -> np.ndarray:
-    """Error Jacobians at many poses, shape (P, 6, len(machine.parameters)).
-
-    See :func:`error_jacobian`.
-    """
-    data = machine.model.createData()
-    return np.stack([jacobian_at(pose_state(machine, q, data)) for q in poses])
 
 
 def tool_point_jacobian(J: np.ndarray, tool_position: np.ndarray) -> np.ndarray:
@@ -147,28 +186,6 @@ def tool_point_jacobian(J: np.ndarray, tool_position: np.ndarray) -> np.ndarray:
     """
     # w x p = -p x w = -[p]x w
     return J[..., :3, :] - skew(tool_position) @ J[..., 3:, :]
-
-
-def pose_jacobians(
-    machine: Machine, poses: Sequence[Mapping[str, object] | np.ndarray]
-) -> tuple[np.ndarray, np.ndarray]:
-    """Tool-point and orientation Jacobians at every pose (one forward pass per pose).
-
-    Returns:
-        ``(Jp, Jw)``, each shape (P, 3, len(machine.parameters)): the first-order tool-point
-        position error (m) and orientation error (rad) in workpiece coordinates per unit
-        error (SI), columns in vector order.
-    """
-    n = len(machine.parameters)
-    Jp = np.empty((len(poses), 3, n))
-    Jw = np.empty((len(poses), 3, n))
-    data = machine.model.createData()
-    for i, pose in enumerate(poses):
-        state = pose_state(machine, pose, data)
-        J, p = jacobian_at(state), state.tool_position
-        Jp[i] = tool_point_jacobian(J, p)
-        Jw[i] = J[3:, :]
-    return Jp, Jw
 
 
 def jacobian_and_tool_position(

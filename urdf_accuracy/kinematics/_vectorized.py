@@ -24,14 +24,12 @@ import numpy as np
 import pinocchio as pin
 
 from .._chain import CHAIN_SIGN
-from ..error_model import normalized_position
-from ..machine import Machine
+from ..machine import Machine, MetaActionUnit
 from ._batch import _inverse_batch, exp6_batch, perturbation_sites
-from ._jacobian import jacobian_at
+from ._jacobian import assemble_jacobian, jacobian_at
 from ._so3 import skew
 from ._state import pose_state
 
-_COMPONENT = {"dx": 0, "dy": 1, "dz": 2, "da": 3, "db": 4, "dg": 5}
 #: Poses per array operation (bounds the temporaries: (chunk, 6, n) floats).
 CHUNK = 4096
 
@@ -193,49 +191,46 @@ def batch_jacobians(machine: Machine, configurations: np.ndarray) -> tuple[np.nd
     return J, points
 
 
+class _BatchFrames:
+    """The action matrices of a batch of poses' frames in the workpiece frame, in numpy.
+
+    The batched source of :func:`urdf_accuracy.kinematics.assemble_jacobian`.
+    """
+
+    def __init__(self, machine: Machine, plan: tuple[_Joint, ...], Q: np.ndarray):
+        self.machine, self.Q, self.count = machine, Q, Q.shape[0]
+        self.oMi = _joint_placements(plan, Q)
+        self.w_inv = _inverse_batch(_frame(machine, self.oMi, machine.workpiece_frame_id))
+
+    def after(self, joint_id: int) -> np.ndarray:
+        """``Ad(wMj)`` of a joint after its motion, shape (P, 6, 6)."""
+        return _adjoint(self.w_inv @ self.oMi[joint_id])
+
+    def before(self, joint_id: int) -> np.ndarray:
+        """``Ad(wM_parent M_j)`` of a joint before its motion, shape (P, 6, 6)."""
+        model = self.machine.model
+        pre = self.oMi[model.parents[joint_id]] @ _homogeneous(model.jointPlacements[joint_id])
+        return _adjoint(self.w_inv @ pre)
+
+    def frame(self, frame_id: int) -> np.ndarray:
+        """``Ad(wMf)`` of a Pinocchio frame, shape (P, 6, 6)."""
+        return _adjoint(self.w_inv @ _frame(self.machine, self.oMi, frame_id))
+
+    def position(self, unit: MetaActionUnit) -> np.ndarray:
+        """The unit's position (m or rad) at every pose, shape (P,)."""
+        return _positions(self.machine, self.Q, unit)
+
+    def tool_points(self) -> np.ndarray:
+        """The nominal tool points in workpiece coordinates (m), shape (P, 3)."""
+        tool = self.w_inv @ _frame(self.machine, self.oMi, self.machine.tool_frame_id)
+        return tool[:, :3, 3].copy()
+
+
 def _chunk(
     machine: Machine, plan: tuple[_Joint, ...], Q: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    model = machine.model
-    oMi = _joint_placements(plan, Q)
-    w_inv = _inverse_batch(_frame(machine, oMi, machine.workpiece_frame_id))
-    tool = w_inv @ _frame(machine, oMi, machine.tool_frame_id)
-    J = np.zeros((Q.shape[0], 6, len(machine.parameters)))
-    adjoints: dict[str, np.ndarray] = {}
-    for unit in machine.units:
-        if unit.sign:
-            adjoints[unit.name] = unit.sign * _adjoint(w_inv @ oMi[unit.joint_id])
-            J[:, :, 6 * unit.index : 6 * unit.index + 6] = adjoints[unit.name]
-    n = machine.n_units
-    before: dict[str, np.ndarray] = {}
-    normalized: dict[str, np.ndarray] = {}
-    assembly = {a.name: a for a in machine.assembly_joints}
-    for p in machine.parameters[6 * n :]:
-        c = _COMPONENT[p.component]
-        if p.group == "assembly":
-            joint = assembly[p.unit]
-            if joint.sign:
-                J[:, :, p.index] = (
-                    joint.sign * _adjoint(w_inv @ _frame(machine, oMi, joint.frame_id))[:, :, c]
-                )
-            continue
-        unit = machine.unit(p.unit)
-        if unit.name not in adjoints:
-            continue
-        if p.group == "location":
-            if unit.name not in before:
-                j = unit.joint_id
-                pre = oMi[model.parents[j]] @ _homogeneous(model.jointPlacements[j])
-                before[unit.name] = unit.sign * _adjoint(w_inv @ pre)
-            J[:, :, p.index] = before[unit.name][:, :, c]
-        else:  # polynomial
-            if unit.name not in normalized:
-                s = _positions(machine, Q, unit)
-                normalized[unit.name] = np.array([normalized_position(unit, v) for v in s])
-            J[:, :, p.index] = (
-                adjoints[unit.name][:, :, c] * (normalized[unit.name] ** p.degree)[:, None]
-            )
-    return J, tool[:, :3, 3].copy()
+    frames = _BatchFrames(machine, plan, Q)
+    return assemble_jacobian(machine, frames), frames.tool_points()
 
 
 def batch_known_motions(machine: Machine, configurations: np.ndarray) -> dict[str, np.ndarray]:

@@ -105,13 +105,14 @@ def prune(matrix: np.ndarray) -> np.ndarray:
     t >= 0; a kept row is dominated by no row (a brute-force comparison of every pair keeps
     the same rows, tests/test_mapping_dense.py).
 
-    The rows are taken in order of decreasing sum (a dominator's sum is at least the sum of
-    the row it dominates), in blocks of :data:`BLOCK`. A block's rows are compared with the
-    heaviest :data:`DENSE` rows kept so far, then the rest with every row kept so far (and
-    the block's own): bitsets of the rows whose quantised rank in a column is at least the
-    row's (:data:`LEVELS` levels; a dominator's rank is at least the dominated row's in
-    every column) are intersected column by column, which leaves the few possible
-    dominators that are then compared exactly. Where a row has no dominator the bitsets
+    The first copies of the distinct rows (:func:`first_copies`) are taken in order of
+    decreasing sum (a dominator's sum is at least the sum of the row it dominates), in
+    blocks of :data:`BLOCK`. A block's rows are compared with the heaviest :data:`DENSE`
+    rows kept so far, then the rest with every row kept so far (and the block's own):
+    bitsets of the rows whose quantised rank in a column is at least the row's
+    (:data:`LEVELS` levels; a dominator's rank is at least the dominated row's in every
+    column) are intersected column by column, which leaves the few possible dominators
+    that are then compared exactly. Where a row has no dominator the bitsets
     soon empty: the cost grows with the rows times the kept rows over 64 (words), not with
     the pairs.
 
@@ -124,10 +125,30 @@ def prune(matrix: np.ndarray) -> np.ndarray:
     matrix = np.asarray(matrix, dtype=float)
     if len(matrix) == 0:
         return np.zeros(0, dtype=int)
-    sums = matrix.sum(axis=1)
+    first = first_copies(matrix)
+    rows = matrix[first]
+    sums = rows.sum(axis=1)
     order = np.argsort(-sums, kind="stable")
-    dead = _dominated(matrix[order], sums[order])
-    return order[~dead]
+    dead = _dominated(rows[order], sums[order])
+    return first[order[~dead]]
+
+
+def first_copies(matrix: np.ndarray) -> np.ndarray:
+    """Indices of the first copy of every distinct row, in increasing order.
+
+    The later copies are dominated by the first: dropped before the comparisons (a dense
+    workspace of a machine whose orientation does not change repeats a few rows thousands
+    of times, all of one sum). Rows are compared bit for bit, with -0.0 read as 0.0.
+
+    Args:
+        matrix: Rows, shape (R, N), finite.
+    """
+    rows = np.ascontiguousarray(np.asarray(matrix, dtype=float) + 0.0)
+    if rows.shape[1] == 0:
+        return np.zeros(min(1, len(rows)), dtype=np.intp)
+    keys = rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).ravel()
+    _, first = np.unique(keys, return_index=True)
+    return np.sort(first)
 
 
 def _dominated(rows: np.ndarray, sums: np.ndarray) -> np.ndarray:
