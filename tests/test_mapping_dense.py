@@ -42,8 +42,12 @@ def random_rows(rng: np.random.Generator, n: int, m: int) -> np.ndarray:
     return np.vstack([rows, rows[:7], rows[7:15] * 0.6, rows[15:20] * 1.0])  # copies, dominated
 
 
-@pytest.mark.parametrize("path", ["default", "bitsets only", "exact pairs only"])
+@pytest.mark.parametrize("path", ["default", "bitsets only", "exact pairs only", "direct only"])
 def test_pruning_is_brute_force_pairwise_dominance(path, monkeypatch):
+    if path in ("bitsets only", "exact pairs only"):
+        monkeypatch.setattr(_rows, "DIRECT", 0)  # never entry by entry without the bitsets
+    if path == "direct only":
+        monkeypatch.setattr(_rows, "DIRECT", 10**9)
     if path != "default":
         monkeypatch.setattr(_rows, "DENSE", 0)  # no comparison with the heaviest rows
         monkeypatch.setattr(_rows, "BLOCK", 37)

@@ -189,3 +189,21 @@ def test_first_copies_against_a_dictionary():
     assert first_copies(rows).tolist() == sorted(seen.values())
     one = np.tile([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0]], (3000, 1))  # one sum, thousands of copies
     assert sorted(prune(one).tolist()) == [0, 1]
+
+
+@pytest.mark.parametrize("name", ["head_table_5axis", "pallet_changer"])
+def test_random_positions_are_one_draw_a_value(name):
+    """The batched draw gives the numbers of one ``rng.uniform`` call per value, in order."""
+    machine = ua.load_machine(urdf(name))
+    rng = np.random.default_rng(13)
+    expected = []
+    for _ in range(50):
+        pose = {}
+        for unit in machine.units:
+            if unit.mimic is None:
+                bounded = unit.lower is not None and unit.upper is not None
+                low, high = (unit.lower, unit.upper) if bounded else (-np.pi, np.pi)
+                pose[unit.name] = float(rng.uniform(low, high))
+        expected.append(pose)
+    assert machine.random_positions(np.random.default_rng(13), 50) == expected
+    assert machine.random_positions(np.random.default_rng(13), 0) == []

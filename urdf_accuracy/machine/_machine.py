@@ -271,17 +271,17 @@ class Machine:
         return ", ".join(parts) or "-"
 
     def random_positions(self, rng: np.random.Generator, n: int) -> list[dict[str, float]]:
-        """N joint positions drawn uniformly within the limits (continuous joints: a turn)."""
-        draws = []
-        for _ in range(n):
-            pose = {}
-            for unit in self.units:
-                if unit.mimic is not None:
-                    continue
-                if unit.lower is None or unit.upper is None:
-                    low, high = -math.pi, math.pi
-                else:
-                    low, high = unit.lower, unit.upper
-                pose[unit.name] = float(rng.uniform(low, high))
-            draws.append(pose)
-        return draws
+        """N joint positions drawn uniformly within the limits (continuous joints: a turn).
+
+        Drawn in one call, pose after pose and unit after unit (the same numbers as one
+        ``rng.uniform(low, high)`` a value).
+        """
+        units = [u for u in self.units if u.mimic is None]
+        bounded = [u.lower is not None and u.upper is not None for u in units]
+        low = [u.lower if b else -math.pi for u, b in zip(units, bounded, strict=True)]
+        high = [u.upper if b else math.pi for u, b in zip(units, bounded, strict=True)]
+        if not units:
+            return [{} for _ in range(n)]
+        values = rng.uniform(low, high, size=(n, len(units))).tolist()
+        names = [u.name for u in units]
+        return [dict(zip(names, row, strict=True)) for row in values]

@@ -23,6 +23,8 @@ from ._scan import RowScan
 BLOCK = 256
 #: The heaviest kept rows each block is compared with entry by entry first.
 DENSE = 32
+#: Candidate dominators few enough to compare with a block entry by entry, without bitsets.
+DIRECT = 1024
 #: Levels of the quantised ranks that filter the candidate dominators.
 LEVELS = 128
 #: Candidate pairs few enough to compare exactly rather than filter further.
@@ -108,13 +110,13 @@ def prune(matrix: np.ndarray) -> np.ndarray:
     The first copies of the distinct rows (:func:`first_copies`) are taken in order of
     decreasing sum (a dominator's sum is at least the sum of the row it dominates), in
     blocks of :data:`BLOCK`. A block's rows are compared with the heaviest :data:`DENSE`
-    rows kept so far, then the rest with every row kept so far (and the block's own):
-    bitsets of the rows whose quantised rank in a column is at least the row's
-    (:data:`LEVELS` levels; a dominator's rank is at least the dominated row's in every
-    column) are intersected column by column, which leaves the few possible dominators
-    that are then compared exactly. Where a row has no dominator the bitsets
-    soon empty: the cost grows with the rows times the kept rows over 64 (words), not with
-    the pairs.
+    rows kept so far, then the rest with every row kept so far (and the block's own): entry
+    by entry while they are at most :data:`DIRECT`, else through bitsets of the rows whose
+    quantised rank in a column is at least the row's (:data:`LEVELS` levels; a dominator's
+    rank is at least the dominated row's in every column), intersected column by column,
+    which leaves the few possible dominators that are then compared exactly. Where a row
+    has no dominator the bitsets soon empty: the cost grows with the rows times the kept
+    rows over 64 (words), not with the pairs.
 
     Args:
         matrix: Rows, shape (R, N), entries >= 0.
@@ -167,13 +169,25 @@ def _dominated(rows: np.ndarray, sums: np.ndarray) -> np.ndarray:
             dead[block] = True
             dead[rest] = False
         if len(rest):
-            if bits is None:
-                bits = _Bitsets(rows)
             # every row as heavy as the block's lightest (and not dropped) is a candidate
             end = int(np.searchsorted(-sums, -sums[block[-1]] * (1.0 - 1e-12), side="right"))
-            dead[rest] = bits.dominated(rows, rest, end, dead)
+            if end <= DIRECT:
+                dead[rest] = _direct(rows, rest, end, dead)
+            else:
+                if bits is None:
+                    bits = _Bitsets(rows)
+                dead[rest] = bits.dominated(rows, rest, end, dead)
         kept = np.concatenate([kept, block[~dead[block]]])
     return dead
+
+
+def _direct(rows: np.ndarray, index: np.ndarray, end: int, dead: np.ndarray) -> np.ndarray:
+    """Which rows of ``index`` a live row among the first ``end`` dominates, entry by entry."""
+    candidates = np.flatnonzero(~dead[:end])
+    s, r = rows[candidates][None, :, :], rows[index][:, None, :]
+    at_least = np.all(s >= r, axis=2)
+    differ = np.any(s > r, axis=2) | (candidates[None, :] < index[:, None])
+    return (at_least & differ).any(axis=1)
 
 
 class _Bitsets:
