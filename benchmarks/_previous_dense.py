@@ -351,6 +351,29 @@ def previous_pose_jacobians(machine, poses) -> tuple[np.ndarray, np.ndarray]:
     return Jp, Jw
 
 
+def previous_sample_poses(machine, n: int, seed: int = 0) -> list[dict[str, float]]:
+    """The corners and n random poses, one ``rng.uniform`` call a value (the previous draw:
+    the same numbers)."""
+    import math
+
+    from urdf_accuracy.machine import sample_poses
+
+    out = sample_poses(machine, 0, seed, True)
+    rng = np.random.default_rng(seed)
+    for _ in range(n):
+        pose = {}
+        for unit in machine.units:
+            if unit.mimic is not None:
+                continue
+            if unit.lower is None or unit.upper is None:
+                low, high = -math.pi, math.pi
+            else:
+                low, high = unit.lower, unit.upper
+            pose[unit.name] = float(rng.uniform(low, high))
+        out.append(pose)
+    return out
+
+
 def previous_exact_prune(matrix: np.ndarray) -> np.ndarray:
     """The exact pruning as it was: every row, copies included, through the bitsets."""
     from urdf_accuracy.mapping._rows import _dominated
@@ -376,14 +399,24 @@ def previous_exact_rows_from_blocks(blocks: np.ndarray) -> Rows:
 
 class previous_setup:  # noqa: N801 (used as a context manager, like a function)
     """Within it, the tolerance formulation is set up the previous way (the optimiser is not
-    changed): Jacobians pose by pose, the exact pruning without dropping the copies first."""
+    changed): the random poses one draw a value, Jacobians pose by pose, the exact pruning
+    without dropping the copies first."""
 
     def __enter__(self):
+        from urdf_accuracy.mapping import _tolerance_options
+
         self.saved = _tolerance.pose_jacobians, _tolerance.rows_from_blocks
+        self.saved_poses = _tolerance_options.sample_poses
         _tolerance.pose_jacobians = previous_pose_jacobians
         _tolerance.rows_from_blocks = previous_exact_rows_from_blocks
+        _tolerance_options.sample_poses = lambda m, n, seed, corners: (
+            previous_sample_poses(m, n, seed) if corners else self.saved_poses(m, n, seed, corners)
+        )
         return self
 
     def __exit__(self, *exc):
+        from urdf_accuracy.mapping import _tolerance_options
+
         _tolerance.pose_jacobians, _tolerance.rows_from_blocks = self.saved
+        _tolerance_options.sample_poses = self.saved_poses
         return False

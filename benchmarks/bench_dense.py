@@ -112,7 +112,7 @@ from urdf_accuracy.machine import sample_poses
 from urdf_accuracy.mapping import ToleranceFormulation, map_accuracy
 from urdf_accuracy.mapping._rows import prune
 from _previous_dense import (
-    previous_exact_prune, previous_pose_jacobians, previous_setup,
+    previous_exact_prune, previous_pose_jacobians, previous_sample_poses, previous_setup,
 )
 
 previous = {previous!r}
@@ -120,7 +120,8 @@ machine = load_machine({robot!r})
 jacobians = previous_pose_jacobians if previous else pose_jacobians
 pruning = previous_exact_prune if previous else prune
 start = time.perf_counter()
-poses = sample_poses(machine, {poses}, 0, True)
+poses = (previous_sample_poses(machine, {poses}) if previous
+         else sample_poses(machine, {poses}, 0, True))
 t_poses = time.perf_counter() - start
 start = time.perf_counter()
 Jp, Jw = jacobians(machine, poses)

@@ -24,7 +24,7 @@ BLOCK = 256
 #: The heaviest kept rows each block is compared with entry by entry first.
 DENSE = 32
 #: Candidate dominators few enough to compare with a block entry by entry, without bitsets.
-DIRECT = 1024
+DIRECT = 512
 #: Levels of the quantised ranks that filter the candidate dominators.
 LEVELS = 128
 #: Candidate pairs few enough to compare exactly rather than filter further.
