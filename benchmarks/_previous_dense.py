@@ -389,12 +389,14 @@ def previous_exact_prune(matrix: np.ndarray) -> np.ndarray:
 
 def previous_exact_rows_from_blocks(blocks: np.ndarray) -> Rows:
     """Pruned rows of per-pose blocks (P, D, N), with :func:`previous_exact_prune`."""
-    P, D, N = blocks.shape
-    matrix = blocks.reshape(P * D, N)
-    pose = np.repeat(np.arange(P), D)
-    direction = np.tile(np.arange(D), P)
-    keep = previous_exact_prune(matrix)
-    return Rows(matrix[keep], pose[keep], direction[keep])
+    from urdf_accuracy.mapping import _rows
+
+    saved = _rows.prune
+    _rows.prune = previous_exact_prune  # rows_from_blocks as it is, the previous pruning
+    try:
+        return _rows.rows_from_blocks(blocks)
+    finally:
+        _rows.prune = saved
 
 
 class previous_setup:  # noqa: N801 (used as a context manager, like a function)

@@ -81,6 +81,11 @@ def child(robot: Path, poses: int, previous: bool) -> dict:
     code = CHILD.format(
         bench=str(REPO / "benchmarks"), robot=str(robot), poses=poses, previous=previous
     )
+    return run_child(code)
+
+
+def run_child(code: str) -> dict:
+    """Run a child script in a fresh interpreter; its last line of output, read as JSON."""
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=REPO
@@ -156,13 +161,7 @@ def setup_child(robot: Path, poses: int, previous: bool, optimise: bool) -> dict
         bench=str(REPO / "benchmarks"), robot=str(robot), poses=poses, previous=previous,
         optimise=optimise,
     )  # fmt: skip
-    env = {**os.environ, "PYTHONPATH": str(REPO)}
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=REPO
-    )
-    if out.returncode:
-        raise SystemExit(out.stderr.strip().splitlines()[-1])
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    return run_child(code)
 
 
 def bench_setup(sizes: list[int], previous: bool, with_cli: bool, five_axis: bool) -> None:
