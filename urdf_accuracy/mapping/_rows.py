@@ -23,6 +23,8 @@ from ._scan import RowScan
 BLOCK = 256
 #: The heaviest kept rows each block is compared with entry by entry first.
 DENSE = 32
+#: Candidate dominators few enough to compare with a block entry by entry, without bitsets.
+DIRECT = 512
 #: Levels of the quantised ranks that filter the candidate dominators.
 LEVELS = 128
 #: Candidate pairs few enough to compare exactly rather than filter further.
@@ -105,15 +107,16 @@ def prune(matrix: np.ndarray) -> np.ndarray:
     t >= 0; a kept row is dominated by no row (a brute-force comparison of every pair keeps
     the same rows, tests/test_mapping_dense.py).
 
-    The rows are taken in order of decreasing sum (a dominator's sum is at least the sum of
-    the row it dominates), in blocks of :data:`BLOCK`. A block's rows are compared with the
-    heaviest :data:`DENSE` rows kept so far, then the rest with every row kept so far (and
-    the block's own): bitsets of the rows whose quantised rank in a column is at least the
-    row's (:data:`LEVELS` levels; a dominator's rank is at least the dominated row's in
-    every column) are intersected column by column, which leaves the few possible
-    dominators that are then compared exactly. Where a row has no dominator the bitsets
-    soon empty: the cost grows with the rows times the kept rows over 64 (words), not with
-    the pairs.
+    The first copies of the distinct rows (:func:`first_copies`) are taken in order of
+    decreasing sum (a dominator's sum is at least the sum of the row it dominates), in
+    blocks of :data:`BLOCK`. A block's rows are compared with the heaviest :data:`DENSE`
+    rows kept so far, then the rest with every row kept so far (and the block's own): entry
+    by entry while they are at most :data:`DIRECT`, else through bitsets of the rows whose
+    quantised rank in a column is at least the row's (:data:`LEVELS` levels; a dominator's
+    rank is at least the dominated row's in every column), intersected column by column,
+    which leaves the few possible dominators that are then compared exactly. Where a row
+    has no dominator the bitsets soon empty: the cost grows with the rows times the kept
+    rows over 64 (words), not with the pairs.
 
     Args:
         matrix: Rows, shape (R, N), entries >= 0.
@@ -124,10 +127,30 @@ def prune(matrix: np.ndarray) -> np.ndarray:
     matrix = np.asarray(matrix, dtype=float)
     if len(matrix) == 0:
         return np.zeros(0, dtype=int)
-    sums = matrix.sum(axis=1)
+    first = first_copies(matrix)
+    rows = matrix[first]
+    sums = rows.sum(axis=1)
     order = np.argsort(-sums, kind="stable")
-    dead = _dominated(matrix[order], sums[order])
-    return order[~dead]
+    dead = _dominated(rows[order], sums[order])
+    return first[order[~dead]]
+
+
+def first_copies(matrix: np.ndarray) -> np.ndarray:
+    """Indices of the first copy of every distinct row, in increasing order.
+
+    The later copies are dominated by the first: dropped before the comparisons (a dense
+    workspace of a machine whose orientation does not change repeats a few rows thousands
+    of times, all of one sum). Rows are compared bit for bit, with -0.0 read as 0.0.
+
+    Args:
+        matrix: Rows, shape (R, N), finite.
+    """
+    rows = np.ascontiguousarray(np.asarray(matrix, dtype=float) + 0.0)
+    if rows.shape[1] == 0:
+        return np.zeros(min(1, len(rows)), dtype=np.intp)
+    keys = rows.view(np.dtype((np.void, rows.dtype.itemsize * rows.shape[1]))).ravel()
+    _, first = np.unique(keys, return_index=True)
+    return np.sort(first)
 
 
 def _dominated(rows: np.ndarray, sums: np.ndarray) -> np.ndarray:
@@ -146,13 +169,25 @@ def _dominated(rows: np.ndarray, sums: np.ndarray) -> np.ndarray:
             dead[block] = True
             dead[rest] = False
         if len(rest):
-            if bits is None:
-                bits = _Bitsets(rows)
             # every row as heavy as the block's lightest (and not dropped) is a candidate
             end = int(np.searchsorted(-sums, -sums[block[-1]] * (1.0 - 1e-12), side="right"))
-            dead[rest] = bits.dominated(rows, rest, end, dead)
+            if end <= DIRECT:
+                dead[rest] = _direct(rows, rest, end, dead)
+            else:
+                if bits is None:
+                    bits = _Bitsets(rows)
+                dead[rest] = bits.dominated(rows, rest, end, dead)
         kept = np.concatenate([kept, block[~dead[block]]])
     return dead
+
+
+def _direct(rows: np.ndarray, index: np.ndarray, end: int, dead: np.ndarray) -> np.ndarray:
+    """Which rows of ``index`` a live row among the first ``end`` dominates, entry by entry."""
+    candidates = np.flatnonzero(~dead[:end])
+    s, r = rows[candidates][None, :, :], rows[index][:, None, :]
+    at_least = np.all(s >= r, axis=2)
+    differ = np.any(s > r, axis=2) | (candidates[None, :] < index[:, None])
+    return (at_least & differ).any(axis=1)
 
 
 class _Bitsets:
