@@ -186,6 +186,8 @@ def scan_main(machines: list[str], sizes: list[int], previous: bool) -> None:
                 print(f"{'':27s}  | ratio    | {scans}, map {p['map_cpu'] / n['map_cpu']:.2f}x "
                       f"less CPU, wall {p['wall'] / n['wall']:.2f}x")  # fmt: skip
             sys.stdout.flush()
+
+
 SETUP_CHILD = r"""
 import json, resource, sys, time
 sys.path.insert(0, {bench!r})
