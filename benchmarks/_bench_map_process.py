@@ -153,7 +153,10 @@ def import_totals(repo: Path, path: Path) -> dict[str, float]:
 def map_figures(repo: Path, previous: str, runs: int) -> None:
     """Print the figures of ``--map`` (see the module docstring)."""
     print(f"\nmap's whole process: urdf-accuracy {' '.join(ARGS)}  (median of {runs} runs;")
-    print("machine loaded: CPU seconds are the ones to compare; wall includes waiting)")
+    print(
+        f"load average {os.getloadavg()[0]:.1f}: CPU seconds are the ones to compare; wall "
+        "includes waiting)"
+    )
     with tempfile.TemporaryDirectory() as tmp:
         copies = {}
         for label, commit in ((f"previous ({previous})", previous), ("new (this tree)", None)):

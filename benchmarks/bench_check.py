@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import subprocess
 import sys
@@ -73,7 +74,7 @@ def run_child(method: str, machine_name: str, machines: int) -> dict:
 
 
 def side_by_side(sizes: list[int]) -> None:
-    print("machine loaded: 2 cores shared by 8 engineers; ratios are of one run")
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores; ratios are of one run")
     print(
         f"{'machine':<18} {'machines':>9}  {'previous (all exact)':>29}  "
         f"{'streaming + screening':>29}  {'exact':>8}  speed-up"

@@ -17,6 +17,7 @@ Prints process CPU time and wall time (s) and the ratios.
 
 from __future__ import annotations
 
+import os
 import sys
 import time
 from pathlib import Path
@@ -52,7 +53,7 @@ def previous_identify(machine, measured):
 
 def side_by_side(quick: bool) -> None:
     vmc = ua.load_machine(ROBOTS / "vmc_3axis.urdf")
-    print("machine loaded (8 sessions share 2 cores): compare the ratios, not the seconds")
+    print(f"load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores: compare the ratios")
     print(f"{'case':44s} {'previous cpu/wall s':>20s} {'new cpu/wall s':>16s} {'cpu ratio':>9s}")
     for n in (200, 1000):
         new, cpu, wall = timed(v.plan_measurement, vmc, n)
