@@ -209,3 +209,16 @@ def test_without_dask_the_error_names_the_extra(monkeypatch):
         pass
     with ua.workspace.cluster_client(None, None) as client:  # serial: no Dask needed
         assert client is None
+
+
+def test_interval_prints_the_decimals_that_tell_its_ends_apart():
+    from urdf_accuracy.cli._check import _interval_text
+    from urdf_accuracy.workspace._binomial import wilson_interval
+
+    low, high = wilson_interval(1.0, 1_000_000)  # none failed of a million: the lower end
+    assert 0.999995 < low < 0.999997 and high == 1.0  # is 1 - z^2 / (n + z^2)
+    text = _interval_text(low, high)
+    assert text == f"{100 * low:.4f} .. 100.0000"  # not "100.000 .. 100.000"
+    assert float(text.split(" .. ")[0]) < 100.0
+    assert _interval_text(0.95, 0.97) == "95.000 .. 97.000"  # three decimals where they do
+    assert _interval_text(1.0, 1.0) == "100.000 .. 100.000"  # a point: no more decimals

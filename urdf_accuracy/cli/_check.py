@@ -243,7 +243,7 @@ def monte_carlo_text(result: MonteCarloResult, source: str, n_parameters: int) -
             else ""
         ),
         f"Yield within target ({result.yield_meaning}): {100 * result.yield_:.3f} %  "
-        f"(95 % Wilson CI {100 * low:.3f} .. {100 * high:.3f} %, over {trials})",
+        f"(95 % Wilson CI {_interval_text(low, high)} %, over {trials})",
     ]
     if result.sampling == "machines":
         if result.n_kept < result.n_samples:
@@ -276,3 +276,17 @@ def monte_carlo_text(result: MonteCarloResult, source: str, n_parameters: int) -
     ]
     lines.append(table(headers, rows))
     return "\n".join(lines)
+
+
+def _interval_text(low: float, high: float) -> str:
+    """An interval of shares as percentages, with the decimals that tell its ends apart.
+
+    Three decimals, more (up to eight) where three would print a wider interval as one value:
+    ``99.99962 .. 100.00000`` rather than ``100.000 .. 100.000``.
+    """
+    decimals = 3
+    while (
+        decimals < 8 and low != high and f"{100 * low:.{decimals}f}" == f"{100 * high:.{decimals}f}"
+    ):
+        decimals += 1
+    return f"{100 * low:.{decimals}f} .. {100 * high:.{decimals}f}"
