@@ -45,6 +45,7 @@ __all__ = [
 ]
 
 _UNITS = {"length": LENGTH_UNITS, "angle": ANGLE_UNITS}
+_ARTICLE = {"length": "a length", "angle": "an angle"}
 _SI = {"length": "m", "angle": "rad"}
 _QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(\S*)\s*$")
 
@@ -82,7 +83,8 @@ def parse_quantity(value: object, kind: Kind, name: str | None = None) -> float:
                 raise QuantityError(value, f"{value!r} is not a finite value", name)
             raise QuantityError(
                 value,
-                f"cannot read {value!r} as a {kind}; write a number and a unit, {_examples(kind)}",
+                f"cannot read {value!r} as {_ARTICLE[kind]}; write a number and a unit, "
+                f"{_examples(kind)}",
                 name,
             )
         number, unit = float(match.group(1)), match.group(2)
@@ -96,10 +98,9 @@ def parse_quantity(value: object, kind: Kind, name: str | None = None) -> float:
         if unit not in units:
             other = "angle" if kind == "length" else "length"
             if unit in _UNITS[other]:
-                article = {"length": "a length", "angle": "an angle"}
                 raise QuantityError(
                     value,
-                    f"{value!r} is {article[other]} but {article[kind]} is expected; "
+                    f"{value!r} is {_ARTICLE[other]} but {_ARTICLE[kind]} is expected; "
                     f"valid units: {', '.join(units)}",
                     name,
                 )
