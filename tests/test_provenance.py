@@ -190,6 +190,10 @@ def test_result_written_from_python_records_the_machine(tmp_path, capsys):
         assert "\n" not in message
     with pytest.warns(MachineMismatchWarning, match="used anyway"):
         mapping.design_values(here, content, str(path), force=True)
+    for source in (path, result):  # from Python too, as the command line's --force
+        with pytest.warns(MachineMismatchWarning, match="used anyway"):
+            forced = ua.errors_from_result(here, source, force=True)
+        np.testing.assert_array_equal(np.abs(forced), selected)
     # the command line reads the file as it reads its own
     args = ["check", VMC, "--result", str(path), "--machines", "20"]
     assert main(args) == 2

@@ -153,6 +153,7 @@ def errors_from_result(
     machine: Machine,
     result: MappingResult | Mapping[str, object] | str | os.PathLike,
     q: Mapping[str, object] | None = None,
+    force: bool | None = None,
 ) -> np.ndarray:
     """The errors to show for a mapping result's selected design, SI, shape (n,).
 
@@ -161,6 +162,8 @@ def errors_from_result(
         result: The result (a :class:`MappingResult`, checked against its machine's
             fingerprint as its file is; a parsed JSON object) or the path of its JSON file.
         q: The pose (``{joint: value}``), for the worst-case signs of ``tolerance``.
+        force: Use a result made for another machine model, with a warning; None: as the
+            command line's ``--force`` says.
 
     Returns:
         The errors: see the module docstring for each formulation.
@@ -176,7 +179,7 @@ def errors_from_result(
     elif not isinstance(result, Mapping):
         source = str(result)
         result = read_result_file(result)
-    values, formulation = design_values(machine, result, source)
+    values, formulation = design_values(machine, result, source, force)
     if formulation == "paper":
         return values
     return worst_case_vertex(machine, values, q)
