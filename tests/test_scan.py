@@ -151,3 +151,14 @@ def test_active_set_at_few_rows_gives_the_same_front(monkeypatch):
         runs.append(map_accuracy(machine, f, pop=40, gen=30, seed=2, reference_levels=5))
     assert np.allclose(runs[0].pareto_set, runs[1].pareto_set, rtol=1e-12, atol=1e-18)
     assert runs[0].hypervolume_ratio == pytest.approx(runs[1].hypervolume_ratio, rel=1e-12)
+
+
+def test_a_design_with_nan_has_a_nan_maximum_as_in_double(small_direct):
+    """Not -inf (which reads as a design of perfect accuracy): the same as ``T @ rows.T``."""
+    rows, _ = planted_rows(np.random.default_rng(5), 3000)
+    T = np.random.default_rng(6).uniform(1e-6, 5e-5, (4, rows.shape[1]))
+    T[1, 3] = np.nan
+    worst, design, row = RowScan(rows).scan(T, np.full(len(T), 1e-3))
+    np.testing.assert_array_equal(np.isnan(worst), [False, True, False, False])
+    np.testing.assert_allclose(worst[[0, 2, 3]], (T[[0, 2, 3]] @ rows.T).max(axis=1), rtol=1e-14)
+    assert len(design) == len(row) == 0  # no row above 1e-3 (and none for the NaN design)

@@ -35,7 +35,8 @@ SINGLE_ERROR = 1e-4
 #: column's largest entry, below which the product takes them as one column.
 SAME_COLUMN = 1e-9
 #: Single-precision maxima below which a design is evaluated in double directly (the
-#: product's values would be near the smallest normal single-precision number).
+#: product's values would be near the smallest normal single-precision number; a NaN
+#: maximum too).
 TINY = 1e-30
 #: Rows up to which every value is taken in double directly.
 DIRECT_ROWS = 2048
@@ -111,7 +112,7 @@ class RowScan:
         cut = top * np.float32(1.0 - SINGLE_ERROR)  # the rows near the maximum
         if threshold is not None:  # and those that may be above the threshold
             cut = np.minimum(cut, (threshold * (1.0 - SINGLE_ERROR)).astype(np.float32))
-        tiny = top < TINY
+        tiny = ~(top >= TINY)  # (and NaN: its maximum is NaN, as in double)
         cut[tiny] = np.inf  # these designs: every row in double below
         flat = np.flatnonzero(values >= cut[:, None])  # row-major: by design, then row
         p, r = np.divmod(flat, n_rows)
