@@ -184,7 +184,7 @@ def _feasible(t: np.ndarray, lo: np.ndarray, R: np.ndarray, c: np.ndarray) -> np
 class _BatchDual:
     """The duals of many levels over one working set: t(g), q(mu) and their maximisation."""
 
-    def __init__(self, a, b, lo, up):
+    def __init__(self, a: np.ndarray, b: np.ndarray, lo: np.ndarray, up: np.ndarray):
         self.a, self.b, self.lo, self.up = a, b, lo, up
         self.g_up = a / b * np.exp(-up / b)  # below: t at its upper bound
         self.g_lo = a / b * np.exp(-lo / b)  # above: t at its lower bound
@@ -198,13 +198,22 @@ class _BatchDual:
     def t(self, g: np.ndarray) -> np.ndarray:
         return np.clip(self.tau(g), self.lo, self.up)
 
-    def q(self, RW: np.ndarray, CW: np.ndarray, M: np.ndarray):
+    def q(
+        self, RW: np.ndarray, CW: np.ndarray, M: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Per level: the dual's value (B,), g (B, n) and t (B, n)."""
         g = (M / CW) @ RW
         t = self.t(g)
         return (self.a * np.exp(-t / self.b)).sum(axis=1) + (g * t).sum(axis=1) - M.sum(1), g, t
 
-    def maximise(self, RW, CW, M, damping, running) -> np.ndarray:
+    def maximise(
+        self,
+        RW: np.ndarray,
+        CW: np.ndarray,
+        M: np.ndarray,
+        damping: np.ndarray,
+        running: np.ndarray,
+    ) -> np.ndarray:
         """Projected Newton on W for the running levels (M, damping updated in place).
 
         Each step works on the levels still running only (the others are set aside as they

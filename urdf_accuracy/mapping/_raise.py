@@ -50,8 +50,24 @@ def raise_in_order(
     return T
 
 
-def _few(T, rows, limits, steps, values, caps) -> None:
-    """The steps with the designs along the last axis (``values`` updated in place)."""
+def _few(
+    T: np.ndarray,
+    rows: np.ndarray,
+    limits: np.ndarray,
+    steps: np.ndarray,
+    values: np.ndarray,
+    caps: np.ndarray,
+) -> None:
+    """The steps with the designs along the last axis (``values`` updated in place).
+
+    Args:
+        T: The designs before the steps, shape (pop, N) (the loads' start; not changed).
+        rows: The rows, shape (R, N), entries >= 0.
+        limits: Each design's limit of each row, shape (pop, R).
+        steps: The tolerance of each step of each design, shape (K, pop).
+        values: Those tolerances' values, shape (K, pop): raised in place.
+        caps: Their upper bounds, shape (K, pop).
+    """
     load = np.ascontiguousarray((T @ rows.T).T)  # the same products as (pop, R)'s
     limits = np.ascontiguousarray(limits.T)
     columns = np.ascontiguousarray(rows)
@@ -69,8 +85,18 @@ def _few(T, rows, limits, steps, values, caps) -> None:
         values[j] = new
 
 
-def _many(T, rows, limits, steps, values, caps) -> None:
-    """The moves of the designs only, each at its next step that can move (in place)."""
+def _many(
+    T: np.ndarray,
+    rows: np.ndarray,
+    limits: np.ndarray,
+    steps: np.ndarray,
+    values: np.ndarray,
+    caps: np.ndarray,
+) -> None:
+    """The moves of the designs only, each at its next step that can move (in place).
+
+    The arguments are :func:`_few`'s.
+    """
     pop, n = T.shape
     load = T @ rows.T
     columns = np.ascontiguousarray(rows.T)  # (N, R): a tolerance's entries, contiguous
@@ -128,7 +154,9 @@ def _many(T, rows, limits, steps, values, caps) -> None:
         position[live] = j + 1
 
 
-def _repeated(T, rows, limits, orders, upper) -> np.ndarray:
+def _repeated(
+    T: np.ndarray, rows: np.ndarray, limits: np.ndarray, orders: np.ndarray, upper: np.ndarray
+) -> np.ndarray:
     """The steps where a design lists a tolerance twice (each read back from T)."""
     columns = np.ascontiguousarray(rows.T)
     load = T @ rows.T
