@@ -216,3 +216,18 @@ def test_result_of_a_formulation_in_memory_is_checked_too():
     np.testing.assert_array_equal(
         ua.errors_from_result(machine, bare), ua.errors_from_result(machine, result)
     )
+
+
+def test_result_written_elsewhere_records_the_files_it_was_mapped_from(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROBOTS)
+    result = ua.map_accuracy(ua.load_machine("vmc_3axis.urdf"), target="20um", pop=8, gen=2)
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    (elsewhere / "vmc_3axis.urdf").write_text("<robot name='other'/>", encoding="utf-8")
+    monkeypatch.chdir(elsewhere)  # the same relative name is another file here
+    inputs = _provenance.record(inputs=result.machine_files)["inputs"]
+    path = result.write("api.json")
+    recorded = json.loads(path.read_text(encoding="utf-8"))["provenance"]["inputs"]
+    assert recorded == inputs
+    assert {"path": VMC, "sha256": _provenance.sha256_file(VMC)} in recorded
+    assert all(Path(entry["path"]).is_absolute() for entry in recorded)

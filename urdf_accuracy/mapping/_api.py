@@ -6,6 +6,7 @@ import os
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
@@ -343,7 +344,8 @@ def run_mapping(
         wall_time=time.perf_counter() - start,
         details=details,
         machine_record=machine_record(machine),
-        machine_files=tuple(machine_files(machine)),
+        # absolute: the working folder may change before the result is written
+        machine_files=tuple(str(Path(f).resolve()) for f in machine_files(machine)),
         **extra,
     )
 

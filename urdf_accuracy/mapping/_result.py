@@ -120,8 +120,8 @@ class MappingResult:
         machine_record: The machine model's ``{"name", "fingerprint", "model"}``
             (:func:`urdf_accuracy._provenance.machine_record`), which :meth:`write` records, so
             that the file is refused for another machine model; None: not known.
-        machine_files: The files the machine was read from (URDF, sidecar, tables), recorded
-            with their SHA-256 by :meth:`write`.
+        machine_files: The files the machine was read from (URDF, sidecar, tables), as
+            absolute paths, recorded with their SHA-256 by :meth:`write`.
     """
 
     formulation: str
