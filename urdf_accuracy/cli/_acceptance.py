@@ -37,10 +37,7 @@ UM = 1e-6
 
 def _um(value: float, digits: int = 4) -> str:
     """A length (m) in µm to ``digits`` figures; below 1 pm (rounding) 0; never an exponent."""
-    if abs(value) <= ZERO:
-        return "0"
-    text = f"{value / UM + 0.0:.{digits}g}"
-    return format_number(value / UM, digits, trim=True) if "e" in text else text
+    return format_number(value / UM, digits, ZERO / UM, trim=True)
 
 
 _POINTS = {"positioning": 11, "circular": 360, "rtest": 37}
