@@ -74,3 +74,29 @@ def test_levels_the_batch_does_not_finish_are_solved_alone(monkeypatch):
     assert batch.batched == 0
     assert _relative(batch.objectives, alone.objectives) < 1e-9
     assert _relative(batch.designs, alone.designs) < 2e-8
+
+
+def test_many_rows_solve_the_levels_in_batches_of_bounded_size(monkeypatch):
+    """Levels x rows beyond BATCH_ENTRIES: consecutive batches, the same front as one batch."""
+    f = _formulation("head_table_5axis", "60urad")
+    whole = ExactSolver(f).front(LEVELS)
+    sizes = []
+    solve = _exact_batch.solve_levels
+
+    def counted(solver, levels):
+        sizes.append(len(levels))
+        return solve(solver, levels)
+
+    monkeypatch.setattr(_exact_batch, "solve_levels", counted)
+    n_rows = len(ExactSolver(f).rows)
+    monkeypatch.setattr(_exact, "BATCH_ENTRIES", 20 * n_rows)  # batches of 20 levels
+    split = ExactSolver(f).front(LEVELS)
+    assert sizes == [20, 20, 20]
+    assert split.batched >= LEVELS - 3  # at most each batch's tightest level alone
+    assert np.array_equal(split.levels, whole.levels)
+    assert _relative(split.objectives, whole.objectives) < 1e-9
+    assert _relative(split.designs, whole.designs) < 1e-8
+    monkeypatch.setattr(_exact, "BATCH_ENTRIES", 1)  # never fewer levels than MIN_BATCH
+    sizes.clear()
+    ExactSolver(f).front(LEVELS)
+    assert sizes == [16, 16, 16, 12]

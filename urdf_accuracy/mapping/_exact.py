@@ -69,6 +69,14 @@ class ExactFront:
     __hash__ = None  # type: ignore[assignment]
 
 
+#: The most (levels x rows) entries of one batch of levels (16 MB an array of them):
+#: head_table_5axis at 10,000 poses (30,005 rows) solves its 200 levels in batches of 66,
+#: 300 MiB at the reference's peak instead of 508 for one batch.
+BATCH_ENTRIES = 2_000_000
+#: The fewest levels of a batch (however many rows).
+MIN_BATCH = 16
+
+
 class ExactSolver:
     """Solves a tolerance formulation at any accuracy level (see the module docstring)."""
 
@@ -152,7 +160,9 @@ class ExactSolver:
 
         Args:
             n_levels: Levels of the front.
-            batched: All levels in one batched Newton method (:mod:`._exact_batch`); False:
+            batched: The levels in batched Newton methods (:mod:`._exact_batch`: all at once,
+                or, where levels x rows exceeds :data:`BATCH_ENTRIES`, in consecutive batches
+                of at least :data:`MIN_BATCH` levels, so that memory stays bounded); False:
                 one :meth:`solve` after the other from the loosest level down, each
                 warm-started from the last (the method before: the same costs to 1e-9; its
                 designs stop up to 1e-7 of themselves from the optimum in a tolerance the
@@ -163,7 +173,13 @@ class ExactSolver:
         if batched:
             from ._exact_batch import solve_levels
 
-            solutions, n_batched = solve_levels(self, levels)
+            # batches of levels whose (levels, rows) arrays stay within BATCH_ENTRIES
+            size = max(MIN_BATCH, BATCH_ENTRIES // max(len(self.rows), 1))
+            solutions, n_batched = [], 0
+            for start in range(0, len(levels), size):
+                batch, solved = solve_levels(self, levels[start : start + size])
+                solutions += batch
+                n_batched += solved
         else:
             solutions, n_batched = [], 0
             mu = None
