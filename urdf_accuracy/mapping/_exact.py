@@ -165,8 +165,11 @@ class ExactSolver:
                 of at least :data:`MIN_BATCH` levels, so that memory stays bounded); False:
                 one :meth:`solve` after the other from the loosest level down, each
                 warm-started from the last (the method before: the same costs to 1e-9; its
-                designs stop up to 1e-7 of themselves from the optimum in a tolerance the
-                cost hardly depends on, the batch's within 1e-9).
+                designs stop a few 1e-9 of themselves from the optimum in a tolerance the
+                cost hardly depends on, the batch's within 1e-10: at 200 levels on the
+                bundled machines, both metrics, with and without an orientation target, at
+                most 5.5e-9 and 8.7e-11 against the optimum solved to a 1000 times tighter
+                stopping test).
         """
         f = self.formulation
         levels = self.levels(n_levels)
