@@ -33,7 +33,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ._exact_level import _ADD, _INNER_ITERATIONS, _TOLERANCE, MAX_ITERATIONS, LevelSolution
+from ._exact_level import (
+    _ADD,
+    _INNER_ITERATIONS,
+    _TOLERANCE,
+    MAX_ITERATIONS,
+    DualMap,
+    LevelSolution,
+)
 
 if TYPE_CHECKING:
     from ._tolerance import ToleranceFormulation
@@ -239,24 +246,13 @@ def _newton(solver: ExactSolver, c: np.ndarray, mu: np.ndarray, pinned: np.ndarr
     return None
 
 
-class _Dual:
-    """The dual of the rows of a working set: t(g), q(mu), and its maximisation."""
+class _Dual(DualMap):
+    """The dual of the rows of a working set: t(g) (:class:`DualMap`), q(mu), its maximisation."""
 
     def __init__(self, a, b, lo, up, damping: float = 1e-10):
-        self.a, self.b, self.lo, self.up = a, b, lo, up
+        super().__init__(a, b, lo, up)
         #: The Levenberg-Marquardt damping, relative to the largest curvature.
         self.damping = damping
-        self.g_up = a / b * np.exp(-up / b)  # below: t at its upper bound
-        self.g_lo = a / b * np.exp(-lo / b)  # above: t at its lower bound
-
-    def tau(self, g: np.ndarray) -> np.ndarray:
-        with np.errstate(divide="ignore"):
-            return np.where(
-                g > 0, self.b * np.log(self.a / (self.b * np.maximum(g, 1e-300))), np.inf
-            )
-
-    def t(self, g: np.ndarray) -> np.ndarray:
-        return np.clip(self.tau(g), self.lo, self.up)
 
     def q(self, AW: np.ndarray, mW: np.ndarray) -> tuple[float, np.ndarray, np.ndarray]:
         g = AW.T @ mW

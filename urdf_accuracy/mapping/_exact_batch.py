@@ -19,7 +19,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ._exact_level import _ADD, _INNER_ITERATIONS, MAX_ITERATIONS, LevelSolution
+from ._exact_level import _ADD, _INNER_ITERATIONS, MAX_ITERATIONS, DualMap, LevelSolution
 
 if TYPE_CHECKING:
     from ._exact import ExactSolver
@@ -181,22 +181,8 @@ def _feasible(t: np.ndarray, lo: np.ndarray, R: np.ndarray, c: np.ndarray) -> np
     return lo + max(0.0, min(1.0, s)) * (t - lo)
 
 
-class _BatchDual:
+class _BatchDual(DualMap):
     """The duals of many levels over one working set: t(g), q(mu) and their maximisation."""
-
-    def __init__(self, a: np.ndarray, b: np.ndarray, lo: np.ndarray, up: np.ndarray):
-        self.a, self.b, self.lo, self.up = a, b, lo, up
-        self.g_up = a / b * np.exp(-up / b)  # below: t at its upper bound
-        self.g_lo = a / b * np.exp(-lo / b)  # above: t at its lower bound
-
-    def tau(self, g: np.ndarray) -> np.ndarray:
-        with np.errstate(divide="ignore"):
-            return np.where(
-                g > 0, self.b * np.log(self.a / (self.b * np.maximum(g, 1e-300))), np.inf
-            )
-
-    def t(self, g: np.ndarray) -> np.ndarray:
-        return np.clip(self.tau(g), self.lo, self.up)
 
     def q(
         self, RW: np.ndarray, CW: np.ndarray, M: np.ndarray
