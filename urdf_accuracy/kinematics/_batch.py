@@ -20,7 +20,7 @@ Along a chain the sites are ordered by their depth in the URDF tree.
 from __future__ import annotations
 
 import weakref
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -170,15 +170,31 @@ def displacements(
             :func:`measured_error_motions`), added to the units' error motions; None: none.
     """
     errors = np.atleast_2d(errors)
-    H = {"tool": None, "workpiece": None}
-    for site in perturbation_sites(machine):
+
+    def twist(site: Site) -> np.ndarray:
         xi = CHAIN_SIGN[site.chain] * errors[:, site.columns] @ jacobian[:, site.columns].T
         if known and site.unit in known:
             block = 6 * machine.unit(site.unit).index
             xi = xi + CHAIN_SIGN[site.chain] * jacobian[:, block : block + 6] @ known[site.unit]
-        E = exp6_batch(xi)
+        return xi
+
+    return chain_displacements(machine, twist, errors.shape[0])
+
+
+def chain_displacements(
+    machine: Machine, twist: Callable[[Site], np.ndarray], batch: int
+) -> np.ndarray:
+    """The displacements D = H_workpiece^-1 H_tool (shape (B, 4, 4)) from the sites' twists.
+
+    Each perturbation site's error twist (``twist(site)``, shape (B, 6), (linear, angular),
+    signed for its chain) is exponentiated and composed along its chain, in the order of
+    :func:`perturbation_sites`; B is a batch of error samples at one pose or of poses.
+    """
+    H = {"tool": None, "workpiece": None}
+    for site in perturbation_sites(machine):
+        E = exp6_batch(twist(site))
         H[site.chain] = E if H[site.chain] is None else H[site.chain] @ E
-    eye = np.broadcast_to(np.eye(4), (errors.shape[0], 4, 4))
+    eye = np.broadcast_to(np.eye(4), (batch, 4, 4))
     H_t = eye if H["tool"] is None else H["tool"]
     H_w = eye if H["workpiece"] is None else H["workpiece"]
     return _inverse_batch(H_w) @ H_t

@@ -25,7 +25,7 @@ import pinocchio as pin
 
 from .._chain import CHAIN_SIGN
 from ..machine import Machine, MetaActionUnit
-from ._batch import _inverse_batch, exp6_batch, perturbation_sites
+from ._batch import Site, _inverse_batch, chain_displacements, exp6_batch
 from ._jacobian import assemble_jacobian, jacobian_at
 from ._so3 import skew
 from ._state import pose_state
@@ -269,8 +269,8 @@ def batch_deviations(
     """
     eps = np.asarray(errors, dtype=float)
     P = jacobian.shape[0]
-    H = {"tool": None, "workpiece": None}
-    for site in perturbation_sites(machine):
+
+    def twist(site: Site) -> np.ndarray:
         sign = CHAIN_SIGN[site.chain]
         xi = sign * (jacobian[:, :, site.columns] @ eps[site.columns])
         if known and site.unit in known:
@@ -278,12 +278,9 @@ def batch_deviations(
             xi = xi + sign * np.einsum(
                 "pij,pj->pi", jacobian[:, :, block : block + 6], known[site.unit]
             )
-        E = exp6_batch(xi)
-        H[site.chain] = E if H[site.chain] is None else H[site.chain] @ E
-    eye = np.broadcast_to(np.eye(4), (P, 4, 4))
-    H_t = eye if H["tool"] is None else H["tool"]
-    H_w = eye if H["workpiece"] is None else H["workpiece"]
-    D = _inverse_batch(H_w) @ H_t
+        return xi
+
+    D = chain_displacements(machine, twist, P)
     R = D[:, :3, :3]
     p = np.asarray(tool_points, dtype=float)
     position = np.einsum("pij,pj->pi", R, p) + D[:, :3, 3] - p
