@@ -202,6 +202,21 @@ def test_decision_parts_what_they_set_and_add(catalogue_report):
             assert re.search(r"binds elsewhere|loosest|only grade|looser one", row[5])
 
 
+def test_map_decision_says_why_a_part_adding_nothing_is_there(capsys):
+    """map's decision block gives the report's reason for a part adding 0 at the worst pose."""
+    argv = ["map", str(HEAD), "--catalogue", "--target", "100um", "--poses", "4"]
+    assert main([*argv, "--pop", "30", "--gen", "15"]) == 0
+    lines = [x for x in capsys.readouterr().out.splitlines() if x.startswith("  part ")]
+    assert any("at the worst pose 0 µm" in x for x in lines)  # the case this test is about
+    for line in lines:
+        adds = re.search(r"at the worst pose (\S+) µm", line)
+        assert adds, line
+        if float(adds.group(1)) == 0:
+            assert re.search(r"\((it binds elsewhere: adds .+ along [xyz] at|0 at every)", line)
+        else:
+            assert "(" not in line.split("at the worst pose")[1]
+
+
 def _result_path(catalogue_report):
     return catalogue_report[3].parent.parent / "cat.json"
 

@@ -121,14 +121,38 @@ def decision_lines(result: MappingResult, machine: Machine | None, out: str | No
     worst = worst_line(result, machine)
     if worst:
         lines.append(f"  worst pose: {worst}")
+    why = _zero_parts_why(result, machine)
     for p in getattr(result.details, "parts", ()) or ():
         sets = ", ".join(getattr(p, "sets", ())) or "-"
+        label = f"{p.unit}.{p.part}"
         lines.append(
-            f"  part {p.unit}.{p.part}: {p.grade}, sets {sets}, price "
+            f"  part {label}: {p.grade}, sets {sets}, price "
             f"{format_number(p.price, 4)} ({100 * p.cost_share:.1f} %), at the worst pose "
-            f"{format_si(p.contribution, 'length')}"
+            f"{format_si(p.contribution, 'length')}" + (f" ({why[label]})" if label in why else "")
         )
     machine_file = result.settings.get("machine", "MACHINE")
     check = f"urdf-accuracy check {machine_file} --result {out}" if out else "urdf-accuracy check"
     lines.append(f"  machine yield: not computed by map; run {check} (or report)")
     return lines
+
+
+def _zero_parts_why(result: MappingResult, machine: Machine | None) -> dict[str, str]:
+    """Why each part that adds nothing at the worst pose is there, as the report says it.
+
+    ``{"unit.part": reason}`` for a catalogue allocation's parts that add 0 at the worst
+    pose (binds elsewhere, the loosest grade offered, ...:
+    :func:`urdf_accuracy.workspace._report_facts.part_roles`); empty for other results.
+    """
+    parts = getattr(result.details, "parts", ()) or ()
+    if machine is None or not result.binding or all(p.contribution > 1e-12 for p in parts):
+        return {}
+    from ..mapping import design_values
+    from ..workspace import part_roles
+
+    content = result.to_dict()
+    values, _ = design_values(machine, content, force=True)
+    worst, *others = result.binding
+    roles = part_roles(machine, content, values, worst["pose"], worst["axis"], others)
+    return {
+        r.label: r.why.removeprefix("0 at the worst pose; ") for r in roles if r.at_worst <= 1e-12
+    }

@@ -13,6 +13,7 @@ from ._montecarlo import (
     wilson_interval,
 )
 from ._report import write_report
+from ._report_facts import PartRole, part_roles
 from ._screwplot import plot_error_screw
 from ._tolerances import AllocationFile, read_allocation, worst_case_errors
 
@@ -23,6 +24,7 @@ __all__ = [
     "ErrorMap",
     "Layout",
     "MonteCarloResult",
+    "PartRole",
     "cluster_client",
     "compare_layouts",
     "comparison_html",
@@ -32,6 +34,7 @@ __all__ = [
     "error_map",
     "metric_label",
     "monte_carlo_check",
+    "part_roles",
     "plot_error_screw",
     "read_allocation",
     "wilson_interval",
