@@ -110,9 +110,9 @@ def test_cheapest_selection_and_same_seed_same_result(pallet):
 
 
 def test_random_sampling_can_end_without_a_feasible_design(pallet):
-    # Plain uniform sampling: seed 5 never reaches m_E <= 0.005 in 30 generations.
+    # Plain uniform sampling: seed 4 never reaches m_E <= 0.005 in 30 generations.
     with pytest.raises(MappingConfigError, match=r"sampling: NSGA-II ended 30 generations"):
-        map_accuracy(pallet, "paper", seed=5, sampling="random")
+        map_accuracy(pallet, "paper", seed=4, sampling="random")
 
 
 def test_m_E_on_a_machine_with_lever_arms_is_the_first_order_rotation():

@@ -32,7 +32,10 @@ class Archive:
     """Non-dominated feasible designs ``X, F, G``, sorted by the first objective.
 
     The three are kept side by side in one array (a design's row: X, then F, then G), so
-    that each filtering or merge is one indexing; ``X``, ``F`` and ``G`` are copies.
+    that each filtering or merge is one indexing; ``X``, ``F`` and ``G`` are copies. The
+    designs added wait in a buffer until it holds ``size`` designs (or the archive is read):
+    a merge costs about the same for 200 designs as for 1,000, so a run merges every few
+    generations rather than every one. The thinning then sees the buffered designs together.
 
     Args:
         size: The most designs kept.
@@ -44,32 +47,53 @@ class Archive:
         self._n = 0
         self._f0: np.ndarray | None = None  # the first objective, contiguous (K,)
         self._f1: np.ndarray | None = None
+        self._pending: list[np.ndarray] = []  # feasible designs' rows not merged yet
+        self._waiting = 0
 
     @property
     def X(self) -> np.ndarray | None:
         """The designs, shape (K, N) (None before the first batch)."""
+        self._flush()
         return None if self._rows is None else self._rows[:, : self._n].copy()
 
     @property
     def F(self) -> np.ndarray | None:
         """The objectives, shape (K, 2)."""
+        self._flush()
         return None if self._rows is None else self._rows[:, self._n : self._n + 2].copy()
 
     @property
     def G(self) -> np.ndarray | None:
         """The constraints, shape (K, m)."""
+        self._flush()
         return None if self._rows is None else self._rows[:, self._n + 2 :].copy()
 
     def add(self, X: np.ndarray, F: np.ndarray, G: np.ndarray, CV: np.ndarray) -> None:
-        """Merge designs in (the infeasible ones, CV > 0, are ignored)."""
+        """Add designs (the infeasible ones, CV > 0, are ignored); merged by :meth:`_flush`."""
         ok = np.flatnonzero(CV <= 0.0)
-        new = ok[nondominated_sorted(F[ok])]
+        self._n = X.shape[1]
+        self._pending.append(np.hstack([X[ok], F[ok], G[ok]]))
+        self._waiting += len(ok)
+        if self._waiting >= self.size:
+            self._flush()
+
+    def _flush(self) -> None:
+        """Merge the buffered designs in."""
+        if not self._pending:
+            return
+        batch = self._pending[0] if len(self._pending) == 1 else np.vstack(self._pending)
+        self._pending, self._waiting = [], 0
+        n = self._n
+        if not len(batch):
+            if self._rows is None:
+                self._set(batch)
+            return
+        batch = batch[nondominated_sorted(batch[:, n : n + 2])]
         if self._rows is None or not len(self._rows):
-            self._n = X.shape[1]
-            self._set(np.hstack([X[new], F[new], G[new]]))
+            self._set(batch)
             self._thin()
             return
-        f0, f1 = F[new, 0], F[new, 1]
+        f0, f1 = batch[:, n], batch[:, n + 1]
         a0, a1 = self._f0, self._f1
         # The archive's design with the largest first objective <= the new one's has the
         # smallest second among those: the new design is dominated (or equalled) iff by it.
@@ -77,7 +101,7 @@ class Archive:
         fresh = (before < 0) | (a1[np.maximum(before, 0)] > f1)
         if not fresh.any():
             return
-        new, f0, f1 = new[fresh], f0[fresh], f1[fresh]
+        batch, f0, f1 = batch[fresh], f0[fresh], f1[fresh]
         # The same the other way: an archive design dominated by a fresh one goes.
         before = np.searchsorted(f0, a0, side="right") - 1
         stays = np.flatnonzero((before < 0) | (f1[np.maximum(before, 0)] > a1))
@@ -86,9 +110,9 @@ class Archive:
         at = np.searchsorted(a0[stays], f0)
         place_new = at + np.arange(len(at))
         place_old = np.arange(len(stays)) + np.searchsorted(at, np.arange(len(stays)), "right")
-        rows = np.empty((len(stays) + len(new), self._rows.shape[1]))
+        rows = np.empty((len(stays) + len(batch), self._rows.shape[1]))
         rows[place_old] = self._rows[stays]
-        rows[place_new] = np.hstack([X[new], F[new], G[new]])
+        rows[place_new] = batch
         self._set(rows)
         self._thin()
 

@@ -63,6 +63,30 @@ def pareto_fronts(F: np.ndarray) -> list[np.ndarray]:
     return [np.asarray(front, dtype=np.intp) for front in fronts]
 
 
+def first_front(F: np.ndarray) -> np.ndarray:
+    """The first front of two-objective points (n, 2), in pymoo's order (equal points share it).
+
+    The order is that of pymoo's fronts: by the first objective, then the second, then by
+    index. A point is on the first front where its second objective is below that of every
+    point before it in that order, the points equal to it excepted: one sort and one
+    running minimum (pymoo's ``efficient_non_dominated_sort`` computes every front, about
+    ten times the cost on 400 points; :func:`survival` needs the others only where the
+    first does not fill the population).
+    """
+    g0, g1 = F[:, 0], F[:, 1]
+    order = np.lexsort((g1, g0))
+    f0, f1 = g0[order], g1[order]
+    before = np.empty(len(F))  # the least second objective before each position
+    before[:1] = np.inf
+    np.minimum.accumulate(f1[:-1], out=before[1:])
+    on = f1 < before
+    same = (f0[1:] == f0[:-1]) & (f1[1:] == f1[:-1])  # equal to the point before
+    if same.any():  # a run of equal points shares its first point's verdict
+        start = np.flatnonzero(np.concatenate([[True], ~same]))
+        on = np.repeat(on[start], np.diff(np.append(start, len(F))))
+    return order[on]
+
+
 def pareto_ranks(F: np.ndarray) -> np.ndarray:
     """Non-dominated rank (0 = the first front) of each point, shape (n,)."""
     rank = np.empty(len(F), dtype=np.int64)
@@ -119,9 +143,18 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
     feasible = np.flatnonzero(CV <= 0.0)
     kept, ranks, crowds = [], [], []
     count = 0
-    for r, front in enumerate(pareto_fronts(F[feasible]) if feasible.size else []):
+    fronts: list[np.ndarray] = []
+    if feasible.size and F.shape[1] == 2:  # the first front alone fills the population?
+        first = first_front(F[feasible])
+        if len(first) >= pop:
+            fronts = [first]
+    if feasible.size and not fronts:
+        fronts = pareto_fronts(F[feasible])
+    for r, front in enumerate(fronts):
         members = feasible[front]
-        crowd = crowding_distance(F[members])
+        # a front in pymoo's order (by the first objective, then the second) is sorted
+        # for its crowding where it has two objectives
+        crowd = _sorted_crowding(F[members]) if F.shape[1] == 2 else crowding_distance(F[members])
         if count + len(members) > pop:
             best = np.argsort(-crowd, kind="stable")[: pop - count]
             members = members[best]
@@ -200,21 +233,35 @@ def mutate(U: np.ndarray, settings: NsgaSettings, rng: np.random.Generator) -> n
 
 
 def offspring(U, F, CV, crowd, settings: NsgaSettings, rng, n: int) -> np.ndarray:
-    """Pop children: tournaments, SBX, polynomial mutation, duplicates replaced (3 tries)."""
+    """Pop children: tournaments, SBX, polynomial mutation, duplicates replaced.
+
+    One round breeds :func:`spare` children beyond the population, and the first pop of them
+    that duplicate neither a parent nor an earlier child are kept: a child equal to a parent
+    (a mating that neither crosses nor mutates, about 2 % of them at the defaults) costs no
+    second round of pymoo's kernels. Where the spares do not cover the duplicates, up to two
+    more rounds breed what is missing; then parents are mutated.
+    """
     pop = settings.pop
     children = np.zeros((0, n))
-    for _ in range(3):
+    for attempt in range(3):
         need = pop - len(children)
-        matings = (need + 1) // 2
+        bred = need + spare(need) if attempt == 0 else need
+        matings = (bred + 1) // 2
         parents = tournament(F, CV, crowd, 2 * matings, rng).reshape(2, matings)
         c1, c2 = sbx(U[parents[0]], U[parents[1]], settings, rng)
-        new = mutate(np.vstack([c1, c2])[:need], settings, rng)
-        children = np.vstack([children, new[_fresh(np.vstack([U, children]), new)]])
+        new = mutate(np.vstack([c1, c2])[:bred], settings, rng)
+        fresh = np.flatnonzero(_fresh(np.vstack([U, children]), new))[:need]
+        children = np.vstack([children, new[fresh]])
         if len(children) == pop:
             return children
     return np.vstack(
         [children, mutate(U[rng.integers(0, len(U), pop - len(children))], settings, rng)]
     )
+
+
+def spare(need: int) -> int:
+    """Children bred beyond ``need`` in one round: a tenth more, at least 2 (even)."""
+    return 2 * max(1, -(-need // 20))
 
 
 def _fresh(known: np.ndarray, new: np.ndarray) -> np.ndarray:
