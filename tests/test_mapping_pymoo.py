@@ -219,3 +219,28 @@ def test_map_imports_pymoos_kernels_only():
     assert "pymoo.operators.crossover.sbx" in out and "pymoo.operators.mutation.pm" in out
     heavy = ("pymoo.core.algorithm", "pymoo.algorithms.moo.nsga2", "moocore", "scipy.spatial")
     assert not [m for m in heavy if m in out]
+
+
+def test_first_front_is_pymoos_first_front_in_its_order():
+    from urdf_accuracy.mapping._operators import first_front, pareto_fronts
+
+    rng = np.random.default_rng(12)
+    for trial in range(300):
+        n = int(rng.integers(1, 60))
+        F = rng.random((n, 2))
+        if trial % 2:  # ties in one objective, equal points
+            F = np.round(F, 1)
+        np.testing.assert_array_equal(first_front(F), pareto_fronts(F)[0])
+
+
+def test_archive_buffered_adds_give_the_nondominated_set():
+    rng = np.random.default_rng(13)
+    archive = Archive(size=500)  # merged every 500 designs: mostly buffered here
+    seen = []
+    for _ in range(9):
+        F = np.round(rng.random((70, 2)), 2)
+        CV = np.where(rng.random(70) < 0.2, 1.0, 0.0)
+        archive.add(F.copy(), F, np.zeros((70, 1)), CV)
+        seen.append(F[CV <= 0])
+    assert set(map(tuple, archive.F)) == _brute_nondominated(np.vstack(seen))
+    assert archive._waiting == 0 and not archive._pending
