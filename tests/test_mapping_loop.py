@@ -157,8 +157,13 @@ def test_offspring_are_distinct_new_designs(monkeypatch):
     assert same.shape == (20, 16) and len(calls) == 3
 
 
-def test_fresh_designs_against_a_set_of_byte_keys():
+@pytest.mark.parametrize("collide", [False, True])
+def test_fresh_designs_against_a_set_of_byte_keys(collide, monkeypatch):
+    from urdf_accuracy.mapping import _operators
     from urdf_accuracy.mapping._operators import _fresh
+
+    if collide:  # every design hashed alike: the byte-for-byte path
+        monkeypatch.setattr(_operators, "_MIX", np.zeros(64, np.uint64))
 
     rng = np.random.default_rng(9)
     known = np.round(rng.random((40, 3)), 1)

@@ -69,11 +69,13 @@ class Archive:
         return None if self._rows is None else self._rows[:, self._n + 2 :].copy()
 
     def add(self, X: np.ndarray, F: np.ndarray, G: np.ndarray, CV: np.ndarray) -> None:
-        """Add designs (the infeasible ones, CV > 0, are ignored); merged by :meth:`_flush`."""
-        ok = np.flatnonzero(CV <= 0.0)
+        """Add designs (the infeasible ones, CV > 0, are ignored); merged by :meth:`_flush`.
+
+        The arrays are kept as given until the merge: the caller must not change them.
+        """
         self._n = X.shape[1]
-        self._pending.append(np.hstack([X[ok], F[ok], G[ok]]))
-        self._waiting += len(ok)
+        self._pending.append((X, F, G, CV))
+        self._waiting += len(X)
         if self._waiting >= self.size:
             self._flush()
 
@@ -81,7 +83,8 @@ class Archive:
         """Merge the buffered designs in."""
         if not self._pending:
             return
-        batch = self._pending[0] if len(self._pending) == 1 else np.vstack(self._pending)
+        parts = [np.hstack([X, F, G])[CV <= 0.0] for X, F, G, CV in self._pending]
+        batch = parts[0] if len(parts) == 1 else np.vstack(parts)
         self._pending, self._waiting = [], 0
         n = self._n
         if not len(batch):

@@ -157,8 +157,8 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
         crowd = _sorted_crowding(F[members]) if F.shape[1] == 2 else crowding_distance(F[members])
         if count + len(members) > pop:
             best = np.argsort(-crowd, kind="stable")[: pop - count]
-            members = members[best]
-            crowd = crowding_distance(F[members])
+            members = members[np.sort(best)] if F.shape[1] == 2 else members[best]
+            crowd = _sorted_crowding(F[members]) if F.shape[1] == 2 else crowding_distance(F[members])
         kept.append(members)
         ranks.append(np.full(len(members), r, dtype=np.int64))
         crowds.append(crowd)
@@ -180,13 +180,10 @@ def tournament(F, CV, crowd, n: int, rng: np.random.Generator) -> np.ndarray:
     Either infeasible: the smaller violation; both feasible: the dominating one, else the
     larger crowding distance; a tie: a coin.
     """
-    size = len(F)
-    a, b = rng.integers(0, size, n), rng.integers(0, size, n)
+    a, b = rng.integers(0, len(F), (2, n))
     coin = rng.random(n) < 0.5
-    tie = np.where(coin, a, b)
     cv_a, cv_b = CV[a], CV[b]
     either = (cv_a > 0) | (cv_b > 0)
-    by_cv = np.where(cv_a < cv_b, a, np.where(cv_b < cv_a, b, tie))
     if F.shape[1] == 2:  # the objectives one at a time: elementwise, no reduction over 2
         f0a, f0b, f1a, f1b = F[a, 0], F[b, 0], F[a, 1], F[b, 1]
         a_dom = (f0a <= f0b) & (f1a <= f1b) & ((f0a < f0b) | (f1a < f1b))
@@ -195,9 +192,10 @@ def tournament(F, CV, crowd, n: int, rng: np.random.Generator) -> np.ndarray:
         a_dom = np.all(F[a] <= F[b], axis=1) & np.any(F[a] < F[b], axis=1)
         b_dom = np.all(F[b] <= F[a], axis=1) & np.any(F[b] < F[a], axis=1)
     crowd_a, crowd_b = crowd[a], crowd[b]
-    by_crowd = np.where(crowd_a > crowd_b, a, np.where(crowd_b > crowd_a, b, tie))
-    by_dom = np.where(a_dom, a, np.where(b_dom, b, by_crowd))
-    return np.where(either, by_cv, by_dom)
+    neither = ~(a_dom | b_dom)
+    a_wins = np.where(either, cv_a < cv_b, a_dom | (neither & (crowd_a > crowd_b)))
+    tie = np.where(either, cv_a == cv_b, neither & (crowd_a == crowd_b))
+    return np.where(a_wins | (tie & coin), a, b)
 
 
 def sbx(P1: np.ndarray, P2: np.ndarray, settings: NsgaSettings, rng: np.random.Generator):
@@ -264,14 +262,33 @@ def spare(need: int) -> int:
     return 2 * max(1, -(-need // 20))
 
 
+#: Odd 64-bit multipliers of a design's words in its hash (see :func:`_fresh`).
+_MIX = (np.arange(1, 2 * 4096, 2, dtype=np.uint64) * np.uint64(0x9E3779B97F4A7C15)) | np.uint64(1)
+
+
 def _fresh(known: np.ndarray, new: np.ndarray) -> np.ndarray:
     """Which new designs duplicate neither a known one nor an earlier new one, (len(new),).
 
-    A design's identity is its values rounded to 1e-14 (-0 is 0), compared byte for byte:
-    one sort of the rows as bytes, each distinct row's first occurrence kept.
+    A design's identity is its values rounded to 1e-14 (-0 is 0), compared byte for byte.
+    Each design's 64-bit words are hashed by one integer product with odd multipliers
+    (exact modulo 2^64, so equal designs have equal hashes), and the hashes sorted (stable:
+    of equal designs the first comes first); a design whose hash equals the one before it
+    in that order is a repeat where their bytes agree. Where two designs that differ share
+    a hash, every design is compared by its bytes (one sort of the rows as bytes).
     """
-    rows = np.round(np.vstack([known, new]), 14) + 0.0
-    keys = np.ascontiguousarray(rows).view(np.dtype((np.void, rows.shape[1] * 8))).ravel()
-    first = np.zeros(len(rows), bool)
-    first[np.unique(keys, return_index=True)[1]] = True
+    rows = np.round(np.vstack([known, new]), 14)
+    rows += 0.0
+    hashes = rows.view(np.uint64) @ _MIX[: rows.shape[1]]
+    order = np.argsort(hashes, kind="stable")
+    ordered = hashes[order]
+    tie = np.flatnonzero(ordered[1:] == ordered[:-1])
+    first = np.ones(len(rows), bool)
+    if len(tie):
+        later, earlier = order[tie + 1], order[tie]
+        if not np.array_equal(rows[later], rows[earlier]):  # a collision: by bytes
+            keys = np.ascontiguousarray(rows).view(np.dtype((np.void, rows.shape[1] * 8)))
+            first[:] = False
+            first[np.unique(keys.ravel(), return_index=True)[1]] = True
+        else:
+            first[later] = False
     return first[len(known) :]
