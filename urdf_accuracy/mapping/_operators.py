@@ -144,7 +144,11 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
     kept, ranks, crowds = [], [], []
     count = 0
     fronts: list[np.ndarray] = []
-    if feasible.size and F.shape[1] == 2:  # the first front alone fills the population?
+    two = F.shape[1] == 2
+    # A front in pymoo's order (by the first objective, then the second) is sorted for its
+    # crowding where it has two objectives: a cut keeps that order.
+    crowding = _sorted_crowding if two else crowding_distance
+    if feasible.size and two:  # the first front alone fills the population?
         first = first_front(F[feasible])
         if len(first) >= pop:
             fronts = [first]
@@ -152,13 +156,11 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
         fronts = pareto_fronts(F[feasible])
     for r, front in enumerate(fronts):
         members = feasible[front]
-        # a front in pymoo's order (by the first objective, then the second) is sorted
-        # for its crowding where it has two objectives
-        crowd = _sorted_crowding(F[members]) if F.shape[1] == 2 else crowding_distance(F[members])
+        crowd = crowding(F[members])
         if count + len(members) > pop:
             best = np.argsort(-crowd, kind="stable")[: pop - count]
-            members = members[np.sort(best)] if F.shape[1] == 2 else members[best]
-            crowd = _sorted_crowding(F[members]) if F.shape[1] == 2 else crowding_distance(F[members])
+            members = members[np.sort(best) if two else best]
+            crowd = crowding(F[members])
         kept.append(members)
         ranks.append(np.full(len(members), r, dtype=np.int64))
         crowds.append(crowd)
