@@ -137,9 +137,13 @@ class _Space:
         span = formulation.search_upper[self.index] - self.lower
         self.span = span
         self.safe = np.where(span > 0, span, 1.0)
+        self._template: np.ndarray | None = None  # the base, one row per design
 
     def designs(self, U: np.ndarray) -> np.ndarray:
-        X = np.tile(self.base, (len(U), 1))
+        template = self._template
+        if template is None or len(template) != len(U):
+            template = self._template = np.tile(self.base, (len(U), 1))
+        X = template.copy()
         X[:, self.index] = self.lower + U * self.span
         return X
 
