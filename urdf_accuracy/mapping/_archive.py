@@ -80,35 +80,41 @@ class Archive:
             self._flush()
 
     def _flush(self) -> None:
-        """Merge the buffered designs in."""
+        """Merge the buffered designs in.
+
+        The buffered objectives are first screened against the archive (a design that an
+        archived one dominates or equals goes: that it might dominate another buffered one
+        does not matter, as the archived one then dominates that one too), then the
+        non-dominated ones among those left are merged; only they are gathered whole.
+        """
         if not self._pending:
             return
-        parts = [np.hstack([X, F, G])[CV <= 0.0] for X, F, G, CV in self._pending]
-        batch = parts[0] if len(parts) == 1 else np.vstack(parts)
-        self._pending, self._waiting = [], 0
-        n = self._n
-        if not len(batch):
-            if self._rows is None:
-                self._set(batch)
-            return
-        batch = batch[nondominated_sorted(batch[:, n : n + 2])]
+        pending, self._pending, self._waiting = self._pending, [], 0
+        X, F, G, CV = (
+            part[0] if len(pending) == 1 else np.concatenate(part) for part in zip(*pending)
+        )
+        ok = np.flatnonzero(CV <= 0.0)
+        if self._rows is not None and len(self._rows) and len(ok):
+            a0, a1 = self._f0, self._f1
+            # The archive's design with the largest first objective <= a new one's has the
+            # smallest second among those: the new design is dominated (or equalled) iff by it.
+            before = np.searchsorted(a0, F[ok, 0], side="right") - 1
+            ok = ok[(before < 0) | (a1[np.maximum(before, 0)] > F[ok, 1])]
+            if not len(ok):
+                return
+        new = ok[nondominated_sorted(F[ok])]
+        batch = np.hstack([X[new], F[new], G[new]])
         if self._rows is None or not len(self._rows):
             self._set(batch)
             self._thin()
             return
+        n = self._n
         f0, f1 = batch[:, n], batch[:, n + 1]
         a0, a1 = self._f0, self._f1
-        # The archive's design with the largest first objective <= the new one's has the
-        # smallest second among those: the new design is dominated (or equalled) iff by it.
-        before = np.searchsorted(a0, f0, side="right") - 1
-        fresh = (before < 0) | (a1[np.maximum(before, 0)] > f1)
-        if not fresh.any():
-            return
-        batch, f0, f1 = batch[fresh], f0[fresh], f1[fresh]
-        # The same the other way: an archive design dominated by a fresh one goes.
+        # An archive design dominated by a new one goes.
         before = np.searchsorted(f0, a0, side="right") - 1
         stays = np.flatnonzero((before < 0) | (f1[np.maximum(before, 0)] > a1))
-        # Merged in order of the first objective: a fresh design goes after the archive's
+        # Merged in order of the first objective: a new design goes after the archive's
         # designs with a smaller first objective (none equal: those would dominate it).
         at = np.searchsorted(a0[stays], f0)
         place_new = at + np.arange(len(at))
