@@ -90,9 +90,8 @@ class Archive:
         if not self._pending:
             return
         pending, self._pending, self._waiting = self._pending, [], 0
-        X, F, G, CV = (
-            part[0] if len(pending) == 1 else np.concatenate(part) for part in zip(*pending)
-        )
+        parts = zip(*pending, strict=True)
+        X, F, G, CV = (part[0] if len(pending) == 1 else np.concatenate(part) for part in parts)
         ok = np.flatnonzero(CV <= 0.0)
         if self._rows is not None and len(self._rows) and len(ok):
             a0, a1 = self._f0, self._f1
