@@ -185,7 +185,7 @@ def run_nsga(
     archive = Archive(ARCHIVE_FACTOR * pop)
     archive.add(X, F, G, CV)
     kept, _, crowd = survival(F, CV, len(X))  # ranks and crowding, once per generation
-    X, F, G, U, CV = X[kept], F[kept], G[kept], U[kept], CV[kept]
+    F, U, CV = F[kept], U[kept], CV[kept]  # the population: what breeding and survival read
     progress_line.show(1, evaluations)
     for generation in range(2, settings.gen + 1):
         children = offspring(U, F, CV, crowd, settings, rng, n)
@@ -194,10 +194,10 @@ def run_nsga(
         CVc = violation(Gc)
         evaluations += len(Xc)
         archive.add(Xc, Fc, Gc, CVc)
-        X, F, G = np.vstack([X, Xc]), np.vstack([F, Fc]), np.vstack([G, Gc])
-        U, CV = np.vstack([U, space.normalised(Xc)]), np.concatenate([CV, CVc])
+        F, U = np.vstack([F, Fc]), np.vstack([U, space.normalised(Xc)])
+        CV = np.concatenate([CV, CVc])
         kept, _, crowd = survival(F, CV, pop)
-        X, F, G, U, CV = X[kept], F[kept], G[kept], U[kept], CV[kept]
+        F, U, CV = F[kept], U[kept], CV[kept]
         progress_line.show(generation, evaluations)
     Xe = formulation.exact_designs()
     if len(Xe):  # designs of an exact method compete for the front (see the protocol)
