@@ -13,7 +13,8 @@ exceeds a row is raised again from the start with that row added. Each step is t
 step of the full loosening (a step larger than the full one would leave its row exceeded at
 the end, as later steps only add load), so the result is the same as with all rows, at the
 cost of |active| instead of |rows| per step, and the memory of (pop, |active|).
-:func:`loosen_active` is the same on a plain matrix of rows (with (pop, rows) limits).
+:func:`loosen_active` is the same on a plain matrix of rows (with (pop, rows) limits). With
+few rows, :class:`EveryRow` raises against all of them, unchecked, stacked once.
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ._raise import raise_in_order
+from ._raise import raise_in_order, raise_moving, step_table
 from ._scan import RowScan
 
 
@@ -181,3 +182,57 @@ def _stacked(
         + [np.zeros((len(todo), 0))]
     )  # fmt: skip
     return matrix, limits
+
+
+class EveryRow:
+    """Every row of each block, stacked once: designs raised against all of them, unchecked.
+
+    The same designs as :func:`loosen_checked` with every row active, and the same worst
+    cases (the same products), without its bookkeeping: for the few rows of a machine
+    without rotary axes, where that bookkeeping cost more than the loosening.
+
+    Args:
+        matrices: Each block's rows, shape (R_b, N), entries >= 0.
+        upper: Upper bounds, shape (N,).
+    """
+
+    def __init__(self, matrices: Sequence[np.ndarray], upper: np.ndarray):
+        self.matrices = list(matrices)
+        self.blocks = [m[np.arange(len(m))] for m in self.matrices]  # C-contiguous copies
+        self.matrix = np.vstack([*self.blocks, np.zeros((0, len(upper)))])
+        self.upper = upper
+        self.table = step_table(self.matrix, upper)
+
+    def values(self, T: np.ndarray) -> list[np.ndarray]:
+        """Each block's rows' values of designs T (pop, N): (pop, R_b) per block."""
+        return [T @ block.T for block in self.blocks]
+
+    def loosen(
+        self, T: np.ndarray, values: Sequence[np.ndarray], limits: Sequence[np.ndarray],
+        orders: np.ndarray,
+    ) -> tuple[np.ndarray, list[np.ndarray]]:  # fmt: skip
+        """Designs raised in their orders against every row, up to each block's limit.
+
+        Args:
+            T: Designs, shape (pop, N), SI.
+            values: :meth:`values` of T.
+            limits: Each block's limit of each design, shape (pop,) per block.
+            orders: The order of the tolerances raised, shape (pop, K), distinct per design.
+
+        Returns:
+            ``(designs, worst)``: the designs and each block's maximum of each (pop,).
+        """
+        pop = len(T)
+        if len(self.blocks) == 1:  # the loads are its values
+            load, bounds = values[0].T.copy(), np.broadcast_to(limits[0], (len(self.matrix), pop))
+        else:
+            load, bounds = (T @ self.matrix.T).T.copy(), np.empty((len(self.matrix), pop))
+            start = 0
+            for block, limit in zip(self.blocks, limits, strict=True):
+                bounds[start : start + len(block)] = limit
+                start += len(block)
+        out = None if self.table is None else raise_moving(T, *self.table, load, bounds, orders)
+        if out is None:
+            out = raise_in_order(T, self.matrix, bounds.T, orders, self.upper)
+        worst = [(out @ m.T).max(axis=1, initial=0.0) for m in self.matrices]
+        return out, worst

@@ -9,6 +9,8 @@ against a loop over designs and rows):
 - the slack is clipped at 0 and divided by every entry: a row at or over its limit stops a
   tolerance it loads (0 / entry = 0), and the rows the tolerance does not load give inf or
   0 / 0 = nan, which ``fmin`` passes over: no mask;
+- up to :data:`MOVE_ROWS` rows (a repair of a three-axis machine: 3), the steps that can
+  move only (:func:`raise_moving`), each design at its next one, all designs at once;
 - few rows (:data:`FEW_ROWS`): the designs along the last axis, (R, pop), so that the least
   room is a few elementwise minima rather than a reduction over a handful per design;
 - many rows: most steps cannot move (in a repair, about 9 of 10: a row that loads the
@@ -28,26 +30,142 @@ import numpy as np
 
 #: Up to this many rows, the designs are laid along the last axis.
 FEW_ROWS = 16
+#: Up to this many rows (one byte of flags per tolerance), :func:`raise_moving`.
+MOVE_ROWS = 8
 
 
 def raise_in_order(
     T: np.ndarray, rows: np.ndarray, limits: np.ndarray, orders: np.ndarray, upper: np.ndarray
 ) -> np.ndarray:
     """See :func:`._loosen.raise_tolerances` (the same arguments and result)."""
-    T = np.array(T, dtype=float)
+    T = np.array(T, dtype=float, order="C")
     orders = np.asarray(orders)
     limits = np.asarray(limits)
-    if orders.shape[1] > 1 and np.any(np.diff(np.sort(orders, axis=1), axis=1) == 0):
-        return _repeated(T, rows, limits, orders, upper)
-    pop, n = T.shape
-    at = np.ascontiguousarray((np.arange(pop)[:, None] * n + orders).T)  # (K, pop) into T
-    steps = np.ascontiguousarray(orders.T)
-    values = T.reshape(-1)[at]  # (K, pop): each step's tolerance of each design
-    kernel = _few if len(rows) <= FEW_ROWS else _many
+    if orders.shape[1] > 1:
+        ordered = np.sort(orders, axis=1)
+        if np.any(ordered[:, 1:] == ordered[:, :-1]):
+            return _repeated(T, rows, limits, orders, upper)
+    table = step_table(rows, upper) if len(rows) <= MOVE_ROWS else None
+    if table is not None:
+        load = np.ascontiguousarray((T @ rows.T).T)  # the same products as _few's
+        raised = raise_moving(T, *table, load, limits.T, orders)
+        if raised is not None:
+            return raised
     with np.errstate(divide="ignore", invalid="ignore"):
+        pop, n = T.shape
+        at = np.ascontiguousarray((np.arange(pop)[:, None] * n + orders).T)  # (K, pop) into T
+        steps = np.ascontiguousarray(orders.T)
+        values = T.reshape(-1)[at]  # (K, pop): each step's tolerance of each design
+        kernel = _few if len(rows) <= FEW_ROWS else _many
         kernel(T, rows, limits, steps, values, upper[steps])
     T.reshape(-1)[at] = values  # each design's tolerances are distinct: one write each
     return T
+
+
+def step_table(rows: np.ndarray, upper: np.ndarray) -> tuple[np.ndarray, np.ndarray] | None:
+    """What :func:`raise_moving` reads of each tolerance, or None where it does not apply.
+
+    Args:
+        rows: The rows, shape (R, N).
+        upper: Upper bounds, shape (N,).
+
+    Returns:
+        ``(table, flags)``: each tolerance's entries in the rows, again with nan for 0 (a
+        row it does not load: x / nan = nan, which ``fmin`` passes over, whatever the sign of
+        x), and its upper bound, shape (2 R + 1, N + 1); the rows it loads, a byte each in a
+        uint64, shape (N + 1, 1). The last column is a step that changes nothing (no entry,
+        a bound of 0). None: no row, more than :data:`MOVE_ROWS`, an entry negative or not
+        finite, or a bound not finite.
+    """
+    n_rows, n = rows.shape
+    if not 0 < n_rows <= MOVE_ROWS or not (
+        np.isfinite(rows).all() and (rows >= 0).all() and np.isfinite(upper).all()
+    ):
+        return None
+    table = np.zeros((2 * n_rows + 1, n + 1))
+    table[:n_rows, :n], table[2 * n_rows, :n] = rows, upper
+    loads = table[:n_rows] > 0
+    table[n_rows : 2 * n_rows] = np.where(loads, table[:n_rows], np.nan)
+    flags = np.zeros((n + 1, 8), bool)
+    flags[:, :n_rows] = loads.T
+    return table, flags.view(np.uint64)
+
+
+def raise_moving(
+    T: np.ndarray,
+    table: np.ndarray,
+    flags: np.ndarray,
+    load: np.ndarray,
+    limits: np.ndarray,
+    orders: np.ndarray,
+) -> np.ndarray | None:
+    """The steps that can move only: each design at its next one, all designs at once.
+
+    A step cannot move when its tolerance is at its bound or a row it loads is at or over
+    its limit: its step is 0 and nothing changes. Where every tolerance starts at or below
+    its bound, each step raises one, so the loads only grow: a row at its limit stays
+    there, and a step that cannot move now cannot move at its turn. Each pass moves every
+    design at its next step that can (the rows at their limit a byte each of a uint64 per
+    design), with the loads of the loop at that step (the steps skipped changed nothing):
+    the same numbers as the loop over every step, in as many passes as the most moves of
+    one design (about 4 for the 16 steps of a repair of vmc_3axis). A step that moves has
+    every row it loads below its limit: its room needs no clipping at 0.
+
+    Args:
+        T: The designs, shape (pop, N).
+        table: :func:`step_table`'s table of the rows and upper bounds.
+        flags: :func:`step_table`'s flags.
+        load: The rows' values of the designs, shape (R, pop): updated in place.
+        limits: Each row's limit of each design, shape (R, pop) (a broadcast view will do).
+        orders: The order of the tolerances raised, shape (pop, K), distinct in each row.
+
+    Returns:
+        The raised designs (a new array, C-contiguous), or None where it does not apply
+        (nothing changed): a tolerance raised above its bound, a load or limit not finite.
+    """
+    pop, n = T.shape
+    n_rows, n_steps = len(load), orders.shape[1]
+    index = np.empty((pop, n_steps + 1), dtype=np.intp)  # the tolerance of each step,
+    index[:, :n_steps], index[:, n_steps] = orders, n  # and the step that changes nothing
+    at = orders + np.arange(0, pop * n, n)[:, None]  # (pop, K) into T
+    values = np.empty(index.shape)  # of each step's tolerance
+    values[:, :n_steps], values[:, n_steps] = T.reshape(-1).take(at), 0.0
+    rise = table[2 * n_rows].take(index) - values  # to the bound
+    slack = limits - load
+    if not (rise.min() >= 0.0 and np.isfinite(rise.sum() + slack.sum())):
+        return None
+    below = (rise > 0).astype(np.uint64)  # 1: the tolerance can rise
+    below[:, n_steps] = 1  # every design has a step left: the last
+    loads = flags.take(index.reshape(-1)).reshape(index.shape)  # the rows each step loads
+    at_limit = np.zeros((pop, 8), bool)  # the rows at or over their limit, a byte each
+    np.less_equal(slack, 0.0, out=at_limit[:, :n_rows].T)
+    tight = at_limit.view(np.uint64)  # (pop, 1)
+    first = np.arange(0, pop * (n_steps + 1), n_steps + 1)  # each design's first step
+    flat_index, flat_values, flat_below = index.reshape(-1), values.reshape(-1), below.reshape(-1)
+    blocked, live = np.empty(loads.shape, np.uint64), np.empty(loads.shape, bool)
+    room = np.empty(load.shape)
+    while True:
+        np.bitwise_and(loads, tight, out=blocked)
+        np.greater(below, blocked, out=live)  # below its bound, no row it loads at its limit
+        if np.count_nonzero(live) == pop:  # the last steps only
+            break
+        at_step = live.argmax(axis=1)
+        at_step += first
+        entries = table.take(flat_index.take(at_step), axis=1)  # (2 R + 1, pop)
+        column = entries[:n_rows]
+        np.subtract(limits, load, out=room)
+        np.divide(room, entries[n_rows : 2 * n_rows], out=room)
+        old = flat_values.take(at_step)
+        new = np.minimum(old + np.fmin.reduce(room, axis=0, initial=np.inf), entries[-1])
+        column *= new - old
+        load += column
+        flat_values.put(at_step, new)
+        flat_below.put(at_step, 0)
+        below[:, n_steps] = 1
+        np.less_equal(limits, load, out=at_limit[:, :n_rows].T)  # limit - load <= 0
+    out = np.array(T, dtype=float, order="C")
+    out.reshape(-1)[at] = values[:, :n_steps]
+    return out
 
 
 def _few(
@@ -70,19 +188,20 @@ def _few(
     """
     load = np.ascontiguousarray((T @ rows.T).T)  # the same products as (pop, R)'s
     limits = np.ascontiguousarray(limits.T)
-    columns = np.ascontiguousarray(rows)
-    room = np.empty(load.shape)
+    columns = rows.take(steps, axis=1)  # (R, K, pop): every step's entries
+    room, step, new = np.empty(load.shape), np.empty(len(T)), np.empty(values.shape)
     for j in range(len(steps)):
-        column = columns.take(steps[j], axis=1)  # (R, pop), a new array
+        column, old = columns[:, j], values[j]
         np.subtract(limits, load, out=room)
         np.maximum(room, 0.0, out=room)
         np.divide(room, column, out=room)
-        step = np.fmin.reduce(room, axis=0, initial=np.inf)
-        old = values[j]
-        new = np.minimum(old + step, caps[j])
-        column *= new - old
-        load += column
-        values[j] = new
+        np.fmin.reduce(room, axis=0, initial=np.inf, out=step)
+        np.add(old, step, out=step)
+        np.minimum(step, caps[j], out=new[j])
+        np.subtract(new[j], old, out=step)
+        np.multiply(column, step, out=room)
+        load += room
+    values[...] = new
 
 
 def _many(

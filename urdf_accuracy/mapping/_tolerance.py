@@ -33,7 +33,7 @@ from . import _why
 from ._cost import CostModel
 from ._distance import bound_factor, distance_blocks
 from ._formulation import ExactReference, Explanation, formulation_repr
-from ._loosen import BINDING, loosen_checked
+from ._loosen import BINDING, EveryRow, loosen_checked
 from ._rows import Rows, rows_from_blocks
 from ._tolerance_options import tolerance_arguments
 
@@ -143,15 +143,20 @@ class ToleranceFormulation:
             else np.zeros(len(self.parameters), bool)
         )
         self.fixed = self.excluded | self.orientation_only
-        # Caches of the last repair (never changing a result): its designs, their figures,
-        # the rows that bound them (where the next starts).
+        # Caches (never changing a result): the last repair's designs, figures and binding
+        # rows (where the next starts); every row stacked (few rows).
         self._memo: tuple[np.ndarray, np.ndarray, np.ndarray | None] | None = None
         self._active: list[np.ndarray] | None = None
+        self._every: EveryRow | None = None
         # The largest entry of each column over the constrained rows (the repair's order).
         constrained = [self.position_rows.matrix]
         if self.orientation_target is not None:
             constrained.append(self.orientation_rows.matrix)
         self._column_max = np.vstack(constrained).max(axis=0, initial=0.0)
+        searched, a, b = np.flatnonzero(~self.fixed), cost_model.a, cost_model.b
+        with np.errstate(divide="ignore"):  # the part of the repair's order (log) fixed here
+            slope = np.log(self._column_max[searched]) - np.log(a[searched] / b[searched])
+        self._order = (searched, slope, b[searched])
         self._check_feasible()
         self.search_upper = self._tightened_upper()
 
@@ -214,26 +219,29 @@ class ToleranceFormulation:
         The limits: the design's own accuracy (for the designs ``to_target``, at least the
         target) and the larger of its orientation and the orientation target, estimated
         on the active rows and corrected on every row (:func:`._loosen.loosen_checked`).
-        Active: every row up to :data:`ALL_ACTIVE` rows, else the rows that bound the
-        previous call's designs (the same result, in a fraction of the time).
+        Active: every row up to :data:`ALL_ACTIVE` (:class:`._loosen.EveryRow`), else the
+        rows that bound the previous designs. ``orders``: distinct in each design.
         """
-        scanners = [self.position_rows.scanner]
+        every, scanners = None, [self.position_rows.scanner]
         if self.orientation_target is not None:
             scanners.append(self.orientation_rows.scanner)
-        active = self._active
         if all(len(rows) <= ALL_ACTIVE for rows in scanners):  # few: all of them
-            active = [np.arange(len(rows)) for rows in scanners]
-        elif active is None:  # the rows that bound these designs now
-            active = [rows.scan(T, rows.worst(T) * (1.0 - BINDING))[2] for rows in scanners]
-        # the worst case over the active rows (a row beyond them larger: the check redoes it)
-        limits = [(T @ rows.matrix[index].T).max(axis=1, initial=0.0)
-                  for rows, index in zip(scanners, active, strict=True)]  # fmt: skip
+            every = self._every = self._every or EveryRow([r.matrix for r in scanners], self.upper)
+            values = every.values(T)
+        else:  # the rows that bound the previous designs, else these designs now
+            active = self._active or [rows.scan(T, rows.worst(T) * (1.0 - BINDING))[2]
+                                      for rows in scanners]  # fmt: skip
+            values = [T @ rows.matrix[i].T for rows, i in zip(scanners, active, strict=True)]
+        limits = [v.max(axis=1, initial=0.0) for v in values]  # a row beyond: the check's
         if to_target is not None:
             limits[0] = np.where(to_target, np.maximum(limits[0], self.target), limits[0])
         if self.orientation_target is not None:
             limits[1] = np.maximum(limits[1], self.orientation_target)
-        blocks = list(zip(scanners, limits, strict=True))
-        out, worst, self._active = loosen_checked(T, blocks, orders, self.upper, active)
+        if every is not None:
+            out, worst = every.loosen(T, values, limits, orders)
+        else:
+            blocks = list(zip(scanners, limits, strict=True))
+            out, worst, self._active = loosen_checked(T, blocks, orders, self.upper, active)
         self._memo = (out.copy(), worst[0], worst[1] if len(worst) > 1 else None)
         return out
 
@@ -254,12 +262,9 @@ class ToleranceFormulation:
         """
         T = np.array(np.atleast_2d(T), dtype=float)
         pop, n = T.shape
-        orders = (
-            np.argsort(rng.random((pop, n)), axis=1)
-            if rng is not None
-            else np.broadcast_to(np.arange(n), (pop, n))
-        )
-        return self._raise(T, orders)
+        if rng is None:
+            return self._raise(T, np.broadcast_to(np.arange(n), (pop, n)))
+        return self._raise(T, np.argsort(rng.random((pop, n)), axis=1))
 
     def repair(self, T: np.ndarray, rng: np.random.Generator) -> np.ndarray:
         """The held variables at their upper bound, then loosened (see :meth:`loosen`).
@@ -274,18 +279,13 @@ class ToleranceFormulation:
         its own accuracy.
         """
         T = np.array(np.atleast_2d(T), dtype=float)
-        T[:, self.fixed] = self.upper[self.fixed]
-        searched = np.flatnonzero(~self.fixed)
+        np.copyto(T, self.upper, where=self.fixed)
+        searched, slope, b = self._order
         to_target = rng.random(len(T)) < TARGET_SHARE
-        # Each design raises first the tolerances that save the most cost per unit of row
-        # budget (the cost's slope over the largest row entry), times a random factor in
-        # [1, e] of its own.
-        a, b = self.cost_model.a[searched], self.cost_model.b[searched]
-        use = self._column_max[searched]
-        with np.errstate(divide="ignore"):
-            key = np.log(use) - np.log(a / b) + T[:, searched] / b
+        key = T.take(searched, axis=1) / b  # minus the log of the saving per unit of row
+        key += slope  # budget times a random factor in [1, e]: the largest saving first
         key -= rng.random(key.shape)
-        orders = searched[np.argsort(key, axis=1)]
+        orders = searched.take(np.argsort(key, axis=1))
         return self._raise(T, orders, to_target)
 
     def anchor(self) -> np.ndarray:
