@@ -40,11 +40,18 @@ if TYPE_CHECKING:
 
 @contextlib.contextmanager
 def previous_loop():
-    """The previous loop and loosening kernel in the package for the block (then restored)."""
+    """The previous loop and loosening kernel in the package for the block (then restored).
+
+    With the repair of that time (``_previous_repair.py``: few rows went through
+    ``loosen_checked`` and so through this kernel too).
+    """
+    from _previous_repair import previous_repair
+
     saved = _api.run_nsga, _loosen.raise_tolerances
     _api.run_nsga, _loosen.raise_tolerances = previous_loop_run_nsga, raise_tolerances
     try:
-        yield
+        with previous_repair(raise_tolerances):
+            yield
     finally:
         _api.run_nsga, _loosen.raise_tolerances = saved
 
