@@ -2,7 +2,8 @@
 
 Run from the repository root (``--no-previous`` skips the previous method, which takes
 minutes on the five-axis machines; ``--optimiser`` runs part 0 only, ``--floors`` its floors
-only, ``--seeds N`` gives the floors' means over N seeds):
+only, ``--seeds N`` gives the floors' means over N seeds, ``--repair`` the repair per call,
+``_bench_repair.py``):
 
     python benchmarks/bench_mapping.py
 
@@ -51,6 +52,7 @@ from urdf_accuracy.mapping._tolerance import GENERATIONS_PER_VARIABLE
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _bench_optimiser import floors, optimiser_rows, whole_process
+from _bench_repair import repair_rows
 from _previous_mapping import previous_map
 
 REPO = Path(__file__).resolve().parents[1]
@@ -151,10 +153,15 @@ def main() -> None:
     parser.add_argument("--optimiser", action="store_true", help="part 0 only (the optimiser)")
     parser.add_argument("--floors", action="store_true", help="the floors of part 0 only")
     parser.add_argument("--seeds", type=int, default=1, help="seeds of the floors (default 1)")
+    parser.add_argument("--repair", action="store_true", help="the repair per call only")
     args = parser.parse_args()
     previous = not args.no_previous
     print(f"python {platform.python_version()}, numpy {np.__version__}, {os.cpu_count()} cores")
     print(f"load average before: {os.getloadavg()[0]:.2f} on {os.cpu_count()} cores")
+    if args.repair:
+        repair_rows()
+        print(f"load average while measuring: {os.getloadavg()[0]:.2f}")
+        return
     if args.floors:
         floors(args.seeds)
         print(f"load average while measuring: {os.getloadavg()[0]:.2f}")
