@@ -7,7 +7,8 @@ then repaired again by the frozen previous repair (``_previous_repair.py``, swap
 the formulation) and by the shipped one, the two alternating, the least CPU of three passes
 each (``time.process_time``, BLAS on one thread); the repaired designs and their figures
 are checked equal bit for bit. Then vmc_3axis's in-process ``map_accuracy`` at the defaults
-with each repair (CPU s, the least of three alternating runs).
+with each repair (CPU s, the least of three alternating runs), and its floor (the Jacobians
+and every evaluation, as ``_bench_optimiser.floors`` takes it).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 import urdf_accuracy as ua
+from urdf_accuracy.kinematics import pose_jacobians
 from urdf_accuracy.mapping import ToleranceFormulation
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
@@ -94,6 +96,15 @@ def repair_rows(passes: int = 3) -> None:
                 flush=True,
             )
         m = ua.load_machine(ROBOTS / "vmc_3axis.urdf")
+        f = ToleranceFormulation.from_options(m, options)
+        start = time.process_time()  # the floor, as _bench_optimiser.floors takes it
+        pose_jacobians(m, f.poses)
+        X = f.lower + np.random.default_rng(0).random((f.default_pop, len(f.lower))) * (
+            f.upper - f.lower
+        )
+        for _ in range(f.default_gen):
+            f.evaluate(X)
+        floor = time.process_time() - start
         cpu = {"previous": np.inf, "shipped": np.inf}
         for _ in range(passes):
             for label, swap in (("previous", previous_repair), ("shipped", None)):
@@ -103,7 +114,8 @@ def repair_rows(passes: int = 3) -> None:
                     cpu[label] = min(cpu[label], time.process_time() - start)
     print(
         f"   vmc_3axis map_accuracy at the defaults, in-process, CPU: previous repair "
-        f"{cpu['previous']:.3f} s, shipped {cpu['shipped']:.3f} s, shipped / previous "
+        f"{cpu['previous']:.3f} s ({cpu['previous'] / floor:.0f}x its floor of {floor:.3f} s), "
+        f"shipped {cpu['shipped']:.3f} s ({cpu['shipped'] / floor:.0f}x), shipped / previous "
         f"{cpu['shipped'] / cpu['previous']:.2f}x",
         flush=True,
     )
