@@ -156,7 +156,7 @@ class ToleranceFormulation:
         searched, a, b = np.flatnonzero(~self.fixed), cost_model.a, cost_model.b
         with np.errstate(divide="ignore"):  # the part of the repair's order (log) fixed here
             slope = np.log(self._column_max[searched]) - np.log(a[searched] / b[searched])
-        self._order = (searched, slope, b[searched])
+        self._order = (searched, slope, b[searched], np.flatnonzero(self.fixed))
         self._check_feasible()
         self.search_upper = self._tightened_upper()
 
@@ -279,8 +279,8 @@ class ToleranceFormulation:
         its own accuracy.
         """
         T = np.array(np.atleast_2d(T), dtype=float)
-        np.copyto(T, self.upper, where=self.fixed)
-        searched, slope, b = self._order
+        searched, slope, b, held = self._order
+        T[:, held] = self.upper[held]
         to_target = rng.random(len(T)) < TARGET_SHARE
         key = T.take(searched, axis=1) / b  # minus the log of the saving per unit of row
         key += slope  # budget times a random factor in [1, e]: the largest saving first
