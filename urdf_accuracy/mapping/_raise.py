@@ -125,17 +125,16 @@ def raise_moving(
     """
     pop, n = T.shape
     n_rows, n_steps = len(load), orders.shape[1]
-    index = np.empty((pop, n_steps + 1), dtype=np.intp)  # the tolerance of each step,
-    index[:, :n_steps], index[:, n_steps] = orders, n  # and the step that changes nothing
+    index = np.empty((pop, n_steps + 1), dtype=np.intp)  # the tolerance of each step after
+    index[:, 0], index[:, 1:] = n, orders  # one that changes nothing: argmax's pick for none
     at = orders + np.arange(0, pop * n, n)[:, None]  # (pop, K) into T
     values = np.empty(index.shape)  # of each step's tolerance
-    values[:, :n_steps], values[:, n_steps] = T.reshape(-1).take(at), 0.0
+    values[:, 0], values[:, 1:] = 0.0, T.reshape(-1).take(at)
     rise = table[2 * n_rows].take(index) - values  # to the bound
     slack = limits - load
     if not (rise.min() >= 0.0 and np.isfinite(rise.sum() + slack.sum())):
         return None
-    below = (rise > 0).astype(np.uint64)  # 1: the tolerance can rise
-    below[:, n_steps] = 1  # every design has a step left: the last
+    below = (rise > 0).astype(np.uint64)  # 1: the tolerance can rise (not the first step)
     loads = flags.take(index.reshape(-1)).reshape(index.shape)  # the rows each step loads
     at_limit = np.zeros((pop, 8), bool)  # the rows at or over their limit, a byte each
     np.less_equal(slack, 0.0, out=at_limit[:, :n_rows].T)
@@ -147,7 +146,7 @@ def raise_moving(
     while True:
         np.bitwise_and(loads, tight, out=blocked)
         np.greater(below, blocked, out=live)  # below its bound, no row it loads at its limit
-        if np.count_nonzero(live) == pop:  # the last steps only
+        if not np.count_nonzero(live):
             break
         at_step = live.argmax(axis=1)
         at_step += first
@@ -161,10 +160,9 @@ def raise_moving(
         load += column
         flat_values.put(at_step, new)
         flat_below.put(at_step, 0)
-        below[:, n_steps] = 1
         np.less_equal(limits, load, out=at_limit[:, :n_rows].T)  # limit - load <= 0
     out = np.array(T, dtype=float, order="C")
-    out.reshape(-1)[at] = values[:, :n_steps]
+    out.reshape(-1)[at] = values[:, 1:]
     return out
 
 
