@@ -223,8 +223,8 @@ class EveryRow:
             ``(designs, worst)``: the designs and each block's maximum of each (pop,).
         """
         pop = len(T)
-        if len(self.blocks) == 1:  # the loads are its values
-            load, bounds = values[0].T.copy(), np.broadcast_to(limits[0], (len(self.matrix), pop))
+        if len(self.blocks) == 1:  # the loads are its values; one limit for every row
+            load, bounds = values[0].T.copy(), limits[0][None, :]
         else:
             load, bounds = (T @ self.matrix.T).T.copy(), np.empty((len(self.matrix), pop))
             start = 0
@@ -233,6 +233,7 @@ class EveryRow:
                 start += len(block)
         out = None if self.table is None else raise_moving(T, *self.table, load, bounds, orders)
         if out is None:
+            bounds = np.broadcast_to(bounds, (len(self.matrix), pop))
             out = raise_in_order(T, self.matrix, bounds.T, orders, self.upper)
         worst = [(out @ m.T).max(axis=1, initial=0.0) for m in self.matrices]
         return out, worst

@@ -116,7 +116,7 @@ def raise_moving(
         table: :func:`step_table`'s table of the rows and upper bounds.
         flags: :func:`step_table`'s flags.
         load: The rows' values of the designs, shape (R, pop): updated in place.
-        limits: Each row's limit of each design, shape (R, pop) (a broadcast view will do).
+        limits: Each row's limit of each design, shape (R, pop), or (1, pop): one for all.
         orders: The order of the tolerances raised, shape (pop, K), distinct in each row.
 
     Returns:
