@@ -48,7 +48,7 @@ PREVIOUS_CLI = (
 #: The loop before issue 18 item 5 swapped into the same command line.
 PREVIOUS_LOOP_CLI = (
     "import sys; sys.path.insert(0, {bench!r}); import _previous_loop as p;"
-    " p.previous_loop().__enter__();"
+    " swap = p.previous_loop(); swap.__enter__();"
     " from urdf_accuracy.cli import main; sys.exit(main(sys.argv[1:]))"
 )
 
