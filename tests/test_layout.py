@@ -233,7 +233,9 @@ HEAVY = ("numpy", "pinocchio", "scipy", "pymoo", "matplotlib", "meshcat", "yourd
             ("yourdfpy", "trimesh", "meshcat"),
         ),
         # the tolerance formulation's map: none of the catalogue's API, enumeration and
-        # bill of parts, nor the reader of result files (mapping's names load on first use)
+        # bill of parts, nor the reader of result files (mapping's names load on first use),
+        # nor the other formulations, the catalogue's reading, errors files, measured tables
+        # or one pose's analysis (the stages' names and the registry's classes load on use)
         (
             "import urdf_accuracy.cli as c; c.main(['map', 'robots/vmc_3axis.urdf', "
             "'--target', '20um', '--pop', '16', '--gen', '3'])",
@@ -245,6 +247,14 @@ HEAVY = ("numpy", "pinocchio", "scipy", "pymoo", "matplotlib", "meshcat", "yourd
                 "urdf_accuracy.mapping._catalogue_exact",
                 "urdf_accuracy.mapping._catalogue_result",
                 "urdf_accuracy.mapping._result_file",
+                "urdf_accuracy.mapping._paper",
+                "urdf_accuracy.mapping._catalogue",
+                "urdf_accuracy.error_model._catalogue",
+                "urdf_accuracy.error_model._catalogue_model",
+                "urdf_accuracy.error_model._vectors",
+                "urdf_accuracy.error_model._tables",
+                "urdf_accuracy.kinematics._analysis",
+                "urdf_accuracy.kinematics._screw",
             ),
         ),
         ("import urdf_accuracy.mapping", HEAVY),

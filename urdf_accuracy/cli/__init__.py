@@ -15,6 +15,7 @@ import sys
 import warnings
 from collections.abc import Collection, Sequence
 
+from .._blas import start_single_threaded
 from .._provenance import begin_command, end_command
 from .._version import __version__
 from ..exceptions import UrdfAccuracyError
@@ -43,6 +44,10 @@ COMMANDS: dict[str, tuple[str, str]] = {
         "compare machine layouts at one accuracy target (cost, optimum, yield, parts)",
     ),
 }
+
+#: The subcommands whose work runs on one BLAS thread (the mapping's small arrays): run as
+#: the program, they start numpy's BLAS single-threaded rather than limit it once started.
+ONE_BLAS_THREAD = frozenset({"map"})
 
 
 class _Parser(argparse.ArgumentParser):
@@ -129,17 +134,23 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line.
 
     Args:
-        argv: The arguments (without the program name); None means ``sys.argv[1:]``.
+        argv: The arguments (without the program name); None means ``sys.argv[1:]``, run
+            as the program: then ``map`` starts numpy's BLAS on one thread (before numpy is
+            imported, see :mod:`urdf_accuracy._blas`) rather than limit it later.
 
     Returns:
         The exit status: 0 on success, 2 on bad input (or a file that cannot be read or
         written), 130 on Ctrl-C.
     """
+    program = argv is None  # run as the program (the console script, python -m)
     argv = _negative_values_attached(list(sys.argv[1:] if argv is None else argv))
+    requested = _requested(argv)
+    if program and requested & ONE_BLAS_THREAD:
+        start_single_threaded()  # before numpy is imported (see urdf_accuracy._blas)
     with warnings.catch_warnings():
         warnings.showwarning = _show_warning
         try:
-            parser = build_parser(_requested(argv))
+            parser = build_parser(requested)
             args = parser.parse_args(argv)
             begin_command(argv, args)
             return int(args.func(args) or 0)

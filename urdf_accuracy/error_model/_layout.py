@@ -22,12 +22,12 @@ from ._assembly import AssemblyJoint, assembly_joints, assembly_parameters
 from ._location import location_parameters
 from ._parameters import ErrorParameter, parameters_for_units, signed_permutation
 from ._polynomials import polynomial_degrees, polynomial_parameters
-from ._tables import ErrorTable, read_tables
 
 if TYPE_CHECKING:
     import pinocchio as pin
 
     from ..machine import MachineDescription, MetaActionUnit, UrdfTree
+    from ._tables import ErrorTable
 
 
 @dataclass(frozen=True, eq=False)
@@ -123,7 +123,11 @@ def build_error_model(
     parameters += polynomial_parameters(motion, polynomials, units, len(parameters))
     joints = assembly_joints(model, tree, description.assembly, tool, workpiece)
     parameters += assembly_parameters(joints, len(parameters))
-    tables = read_tables(units, motion, description)
+    tables: dict[str, ErrorTable] = {}
+    if description.tables:  # (the tables' reader, and csv, only for a machine that has some)
+        from ._tables import read_tables
+
+        tables = read_tables(units, motion, description)
     _check_one_model_per_motion(polynomials, tables, description)
     assert [p.index for p in parameters] == list(range(len(parameters)))
     return ErrorModel(tuple(parameters), joints, polynomials, tables, permutations)

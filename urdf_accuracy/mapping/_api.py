@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .._blas import one_blas_thread
 from .._provenance import machine_files, machine_record
 from ..exceptions import MappingConfigError
 from ..machine import Machine, load_machine
@@ -270,11 +271,9 @@ def run_mapping(
         gen: A pymoo algorithm's generations (default: the formulation's).
         seed: A pymoo algorithm's seed.
     """
-    from threadpoolctl import threadpool_limits
-
     start = time.perf_counter() if start is None else start
     # The arrays are small: a second BLAS thread costs more in waiting than it saves.
-    with threadpool_limits(limits=1, user_api="blas"):
+    with one_blas_thread():
         if isinstance(settings, NsgaSettings):
             outcome = run_nsga(formulation, settings, progress=progress)
             run_settings = settings.to_dict()
