@@ -100,3 +100,32 @@ def test_many_rows_solve_the_levels_in_batches_of_bounded_size(monkeypatch):
     sizes.clear()
     ExactSolver(f).front(LEVELS)
     assert sizes == [16, 16, 16, 12]
+
+
+def test_the_levels_rooms_and_feasible_scaling_at_once_equal_one_level_at_a_time():
+    f = _formulation("vmc_3axis", "60urad")
+    solver = ExactSolver(f)
+    levels = solver.levels(7)
+    C = solver.limits_at(levels)
+    for level, room in zip(levels, C, strict=True):
+        np.testing.assert_array_equal(room, solver.limits(float(level)))
+    assert np.all(C[:, solver.n_position :] == C[0, solver.n_position :])  # orientation
+    rng = np.random.default_rng(3)
+    lo, up, R = solver.lo, solver.up, solver.rows
+    T = lo + rng.uniform(0.0, 1.0, (len(levels), len(lo))) * (up - lo)
+    T[0] = lo  # a design meeting every row: left as it is
+    scaled = _exact_batch._feasible(T, lo, R, C)
+    for t, c, out in zip(T, C, scaled, strict=True):
+        load, load_lo = R @ t / c, R @ lo / c  # the scaling of one design, by hand
+        over = load > 1.0
+        s = (
+            1.0
+            if not over.any()
+            else min(1.0, max(0.0, np.min((1 - load_lo[over]) / (load[over] - load_lo[over]))))
+        )
+        np.testing.assert_allclose(out, lo + s * (t - lo), rtol=1e-13, atol=0)
+        assert np.all(R @ out <= c * (1 + 1e-12))
+    np.testing.assert_array_equal(scaled[0], lo)
+    designs = solver.designs(T)
+    for t, design in zip(T, designs, strict=True):
+        np.testing.assert_array_equal(design, solver.design(t))

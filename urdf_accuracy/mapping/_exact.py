@@ -106,16 +106,27 @@ class ExactSolver:
 
     def limits(self, level: float) -> np.ndarray:
         """The rows' room ``c`` at a level, after the held tolerances' share."""
+        return self.limits_at(np.array([float(level)]))[0]
+
+    def limits_at(self, levels: np.ndarray) -> np.ndarray:
+        """The rows' room at each of the levels (m), shape (L, R)."""
         f = self.formulation
-        limit = np.full(len(self.rows), float(level))
+        levels = np.asarray(levels, dtype=float)
+        limit = np.repeat(levels[:, None], len(self.rows), axis=1)
         if f.orientation_target is not None:
-            limit[self.n_position :] = f.orientation_target
+            limit[:, self.n_position :] = f.orientation_target
         return limit - self.fixed_load
 
     def design(self, t: np.ndarray) -> np.ndarray:
         """The full design (N,) of the searched tolerances t."""
         out = self.formulation.anchor().copy()
         out[self.variable] = t
+        return out
+
+    def designs(self, T: np.ndarray) -> np.ndarray:
+        """The full designs (K, N) of the searched tolerances T, shape (K, n)."""
+        out = np.repeat(self.formulation.anchor()[None], len(T), axis=0)
+        out[:, self.variable] = T
         return out
 
     def solve(self, level: float, start: np.ndarray | None = None) -> LevelSolution:

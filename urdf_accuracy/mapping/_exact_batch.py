@@ -37,7 +37,7 @@ def solve_levels(solver: ExactSolver, levels: np.ndarray) -> tuple[list[LevelSol
         them the batch solved (the others were solved alone).
     """
     levels = np.asarray(levels, dtype=float)
-    C = np.array([solver.limits(float(level)) for level in levels]).reshape(len(levels), -1)
+    C = solver.limits_at(levels)
     R = solver.rows
     batch = np.zeros(len(levels), dtype=bool)
     if solver.variable.any() and len(R):
@@ -51,13 +51,14 @@ def solve_levels(solver: ExactSolver, levels: np.ndarray) -> tuple[list[LevelSol
     index = np.flatnonzero(batch)
     if index.size:
         results = _in_stages(solver, C[index])
-        for i, result in zip(index, results, strict=True):
-            if result is not None:
-                t, mu = result
-                design = solver.design(t)
-                cost = float(solver.formulation.cost_model.cost(design))
-                slope = -float(mu[: solver.n_position].sum())
-                out[i] = LevelSolution(float(levels[i]), design, cost, mu, slope, "newton")
+        solved = [(i, r) for i, r in zip(index, results, strict=True) if r is not None]
+        if solved:  # the designs, costs and slopes of the solved levels at once
+            designs = solver.designs(np.array([r[0] for _, r in solved]))
+            costs = solver.formulation.cost_model.cost(designs).tolist()
+            slopes = (-np.array([r[1][: solver.n_position] for _, r in solved]).sum(1)).tolist()
+            for j, (i, (_, mu)) in enumerate(solved):
+                out[i] = LevelSolution(float(levels[i]), designs[j], costs[j], mu, slopes[j],
+                                       "newton")  # fmt: skip
     batched = sum(s is not None for s in out)
     start = None
     for i in range(len(levels) - 1, -1, -1):  # the rest alone, from the loosest down
@@ -139,10 +140,13 @@ def _batched_newton(
         r[:, W] = -np.inf
         violated = r > _TOLERANCE
         done = active & ~violated.any(axis=1) & (iterations > 0)
-        for i in np.flatnonzero(done):
-            mu = np.zeros(R.shape[0])
-            mu[W] = M[i] / C[i, W]
-            results[i] = (_feasible(T[i], solver.lo, R, C[i]), mu)
+        finished = np.flatnonzero(done)
+        if finished.size:
+            feasible = _feasible(T[finished], solver.lo, R, C[finished])
+            mu = np.zeros((len(finished), R.shape[0]))
+            mu[:, W] = M[finished] / C[finished][:, W]
+            for j, i in enumerate(finished):
+                results[i] = (feasible[j], mu[j])
         active &= ~done
         if not active.any():
             break
@@ -170,15 +174,22 @@ def _reindex(M: np.ndarray, old: np.ndarray, new: np.ndarray) -> np.ndarray:
     return out
 
 
-def _feasible(t: np.ndarray, lo: np.ndarray, R: np.ndarray, c: np.ndarray) -> np.ndarray:
-    """T scaled towards the lower bounds just enough to meet every row exactly."""
-    load_lo = R @ lo / c
-    load = R @ t / c
+def _feasible(T: np.ndarray, lo: np.ndarray, R: np.ndarray, C: np.ndarray) -> np.ndarray:
+    """Each design of T scaled towards the lower bounds just enough to meet every row exactly.
+
+    Args:
+        T: Designs of the searched tolerances, one per level, shape (K, n).
+        lo: Their lower bounds, shape (n,).
+        R: The rows, shape (R, n).
+        C: The rows' room at each design's level, shape (K, R).
+    """
+    load_lo = (R @ lo) / C
+    load = (T @ R.T) / C
     over = load > 1.0
-    if not over.any():
-        return t
-    s = float(np.min((1.0 - load_lo[over]) / (load[over] - load_lo[over])))
-    return lo + max(0.0, min(1.0, s)) * (t - lo)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        share = np.where(over, (1.0 - load_lo) / (load - load_lo), np.inf)
+    s = np.clip(share.min(axis=1, initial=np.inf), 0.0, 1.0)
+    return np.where(over.any(axis=1)[:, None], lo + s[:, None] * (T - lo), T)
 
 
 class _BatchDual(DualMap):
