@@ -21,9 +21,15 @@ from pathlib import Path
 
 ARGS = ["map", "robots/vmc_3axis.urdf", "--target", "20um"]
 
-#: The split inside one process (CPU seconds), printed as JSON by the child.
+#: The split inside one process (CPU seconds), printed as JSON by the child. Where the
+#: package has it, BLAS starts single-threaded first, as ``map`` run as the program does.
 SPLIT = r"""
 import contextlib, io, json, sys, time
+try:
+    from urdf_accuracy._blas import start_single_threaded
+    start_single_threaded()
+except ImportError:
+    pass
 c0 = time.process_time()
 import urdf_accuracy.cli._map
 c1 = time.process_time()
@@ -79,6 +85,33 @@ print(json.dumps(out))
 """
 
 
+#: The batched exact front alone in the package on PYTHONPATH (CPU s, best of 5).
+FRONT = r"""
+import json, time
+from urdf_accuracy import load_machine
+from urdf_accuracy.mapping import ToleranceFormulation
+from urdf_accuracy.mapping._exact import ExactSolver
+out = {}
+for name in ("vmc_3axis", "head_table_5axis"):
+    f = ToleranceFormulation.from_options(load_machine(f"robots/{name}.urdf"), {"target": "20um"})
+    ExactSolver(f).front(200)
+    runs = []
+    for _ in range(5):
+        s = time.process_time()
+        ExactSolver(f).front(200)
+        runs.append(time.process_time() - s)
+    out[name] = min(runs)
+print(json.dumps(out))
+"""
+
+
+def front_times(repo: Path, path: Path) -> dict[str, float]:
+    """The batched exact front's CPU seconds per machine, in the package at path."""
+    out = subprocess.run([sys.executable, "-P", "-c", FRONT], cwd=repo, env=_env(path),
+                         check=True, capture_output=True, text=True).stdout  # fmt: skip
+    return json.loads(out.strip().splitlines()[-1])
+
+
 def package_copy(repo: Path, dest: Path, commit: str | None, compiled: bool) -> Path:
     """A copy of the package in dest (of a commit, or this tree), compiled if asked."""
     dest.mkdir(parents=True)
@@ -95,8 +128,13 @@ def package_copy(repo: Path, dest: Path, commit: str | None, compiled: bool) -> 
     return dest
 
 
-def _env(path: Path) -> dict[str, str]:
-    return {**os.environ, "PYTHONPATH": str(path)}
+#: ``OPENBLAS_NUM_THREADS`` of a row: unset (the program's own choice), or a value kept.
+BLAS = "OPENBLAS_NUM_THREADS"
+
+
+def _env(path: Path, blas: str | None = None) -> dict[str, str]:
+    env = {k: v for k, v in os.environ.items() if k != BLAS}
+    return {**env, "PYTHONPATH": str(path), **({BLAS: blas} if blas else {})}
 
 
 def _script() -> list[str]:
@@ -104,12 +142,12 @@ def _script() -> list[str]:
     return [script] if script else [sys.executable, "-m", "urdf_accuracy"]
 
 
-def whole_process(repo: Path, path: Path) -> tuple[float, float]:
+def whole_process(repo: Path, path: Path, blas: str | None = None) -> tuple[float, float]:
     """Wall and CPU seconds (user + system) of one run of the command, output discarded."""
     # (the console script puts its own folder first on sys.path, not the working folder)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    subprocess.run([*_script(), *ARGS], cwd=repo, env=_env(path), check=True,
+    subprocess.run([*_script(), *ARGS], cwd=repo, env=_env(path, blas), check=True,
                    stdout=subprocess.DEVNULL)  # fmt: skip
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -150,8 +188,16 @@ def import_totals(repo: Path, path: Path) -> dict[str, float]:
     return {**groups, "total": total, "modules": count}
 
 
-def map_figures(repo: Path, previous: str, runs: int) -> None:
-    """Print the figures of ``--map`` (see the module docstring)."""
+def map_figures(repo: Path, previous: str, runs: int, steps: list[str] | None = None) -> None:
+    """Print the figures of ``--map`` (see the module docstring).
+
+    Args:
+        repo: The repository (its working tree is "new").
+        previous: The commit of the previous figures.
+        runs: Runs of each row (medians; the split and imports: the least).
+        steps: Commits between the two, each a row of the whole process (with ``.pyc``), so
+            that every change is measured beside the others in the same run.
+    """
     print(f"\nmap's whole process: urdf-accuracy {' '.join(ARGS)}  (median of {runs} runs;")
     print(
         f"load average {os.getloadavg()[0]:.1f}: CPU seconds are the ones to compare; wall "
@@ -162,19 +208,26 @@ def map_figures(repo: Path, previous: str, runs: int) -> None:
         for label, commit in ((f"previous ({previous})", previous), ("new (this tree)", None)):
             for compiled in (False, True):
                 where = Path(tmp) / f"{'prev' if commit else 'new'}-{int(compiled)}"
-                copies[label, compiled] = package_copy(repo, where, commit, compiled)
+                copies[label, compiled, None] = package_copy(repo, where, commit, compiled)
+        for i, commit in enumerate(steps or []):
+            where = Path(tmp) / f"step{i}"
+            copies[f"step {commit}", True, None] = package_copy(repo, where, commit, True)
+        # this tree with numpy's OpenBLAS started on two threads (a value of the user's is
+        # kept: threadpoolctl limits it during the run, as before the start on one thread)
+        copies["new, BLAS 2 threads", True, "2"] = copies["new (this tree)", True, None]
         # the copies' runs interleaved, so that a change of the load weighs on all of them
-        timings: dict[tuple[str, bool], list[tuple[float, float]]] = {k: [] for k in copies}
-        splits: dict[str, list[dict[str, float]]] = {k[0]: [] for k in copies}
-        imports: dict[str, list[dict[str, float]]] = {k[0]: [] for k in copies}
+        timings: dict[tuple, list[tuple[float, float]]] = {k: [] for k in copies}
+        splits: dict[str, list[dict[str, float]]] = {}
+        imports: dict[str, list[dict[str, float]]] = {}
+        measured = [(f"previous ({previous})", True), ("new (this tree)", True)]
         for _ in range(runs):
-            for (label, compiled), path in copies.items():
-                timings[label, compiled].append(whole_process(repo, path))
-                if compiled:
-                    splits[label].append(split(repo, path))
-                    imports[label].append(import_totals(repo, path))
+            for (label, compiled, blas), path in copies.items():
+                timings[label, compiled, blas].append(whole_process(repo, path, blas))
+                if (label, compiled) in measured and blas is None:
+                    splits.setdefault(label, []).append(split(repo, path))
+                    imports.setdefault(label, []).append(import_totals(repo, path))
         print(f"{'package':<22} {'.pyc':<5} {'wall (s)':>9} {'CPU (s)':>8}")
-        for (label, compiled), values in timings.items():
+        for (label, compiled, _), values in timings.items():
             wall = statistics.median(v[0] for v in values)
             cpu = statistics.median(v[1] for v in values)
             print(f"{label:<22} {'yes' if compiled else 'no':<5} {wall:9.2f} {cpu:8.2f}")
@@ -194,6 +247,17 @@ def map_figures(repo: Path, previous: str, runs: int) -> None:
             t = {k: min(v[k] for v in values) for k in values[0]}
             print(f"{label:<22} {t['urdf_accuracy']:6.0f} {t['numpy + pinocchio']:9.0f} "
                   f"{t['other']:6.0f} {t['total']:6.0f} {int(t['modules']):8d}")  # fmt: skip
+        print(
+            "\nthe batched exact front alone (200 levels, CPU s, best of 5), previous beside new:"
+        )
+        fronts = {}
+        for _ in range(2):  # interleaved, the least of each
+            for label in (f"previous ({previous})", "new (this tree)"):
+                for name, value in front_times(repo, copies[label, True, None]).items():
+                    fronts[label, name] = min(value, fronts.get((label, name), value))
+        for name in ("vmc_3axis", "head_table_5axis"):
+            a, b = fronts[f"previous ({previous})", name], fronts["new (this tree)", name]
+            print(f"{name:<18} {a:8.3f} {b:8.3f}  {a / b:5.2f}x")
     bench = str(Path(__file__).resolve().parent)
     out = subprocess.run([sys.executable, "-c", REFERENCE.format(bench=bench)], cwd=repo,
                          env=_env(repo), check=True, capture_output=True, text=True).stdout  # fmt: skip

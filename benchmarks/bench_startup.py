@@ -5,11 +5,13 @@
     python benchmarks/bench_startup.py --map      # map's whole process, previous beside new
 
 ``--map`` times ``urdf-accuracy map robots/vmc_3axis.urdf --target 20um`` (the defaults) as
-a user runs it, for the package at ``--previous`` (a commit, default the one before issue
-18's start-up work; extracted with ``git archive``) beside this tree, each from a copy of
-the package put first on PYTHONPATH: once without ``.pyc`` files (this environment sets
-PYTHONDONTWRITEBYTECODE, so every run compiles the package's sources) and once after
-``python -m compileall`` (as a normal install has them). It prints wall and CPU seconds
+a user runs it, for the package at ``--previous`` (a commit, default main at the start of
+issue 18 item 5's start-up work; extracted with ``git archive``) beside this tree, each from
+a copy of the package put first on PYTHONPATH: once without ``.pyc`` files (this environment
+sets PYTHONDONTWRITEBYTECODE, so every run compiles the package's sources) and once after
+``python -m compileall`` (as a normal install has them); ``--steps COMMIT ...`` adds a row
+per commit between them, and a last row runs this tree with ``OPENBLAS_NUM_THREADS=2`` (as
+before ``map`` started numpy's BLAS on one thread). It prints wall and CPU seconds
 (user + system of the child, median of ``--map-runs``), the split inside the process (CPU:
 imports, the formulation's setup, NSGA-II, the exact reference, the rest), the
 ``python -X importtime`` totals of ``import urdf_accuracy.cli._map`` and the exact reference
@@ -35,8 +37,9 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 PY = sys.executable
-#: The commit before issue 18's start-up work (the previous figures of ``--map``).
-PREVIOUS = "6355228"
+#: The previous figures of ``--map``: main at the start of issue 18 item 5's start-up work
+#: (the work before it, issue 18's first start-up round, started from 6355228).
+PREVIOUS = "93759e0"
 
 
 def cli(*args: str) -> list[str]:
@@ -79,11 +82,15 @@ def main() -> None:
     parser.add_argument("--map-only", action="store_true", help="only the --map figures")
     parser.add_argument("--map-runs", type=int, default=3)
     parser.add_argument("--previous", default=PREVIOUS, help=f"commit (default {PREVIOUS})")
+    parser.add_argument(
+        "--steps", nargs="*", default=[], metavar="COMMIT",
+        help="commits between --previous and this tree: a row each (whole process)",
+    )  # fmt: skip
     args = parser.parse_args()
     if args.map or args.map_only:
         from _bench_map_process import map_figures
 
-        map_figures(REPO, args.previous, args.map_runs)
+        map_figures(REPO, args.previous, args.map_runs, args.steps)
         if args.map_only:
             return
     print(f"Python {sys.version.split()[0]}, {os.cpu_count()} cores; median of {args.runs} runs")

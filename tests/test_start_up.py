@@ -85,10 +85,11 @@ def _program(env: dict[str, str] | None = None) -> dict:
         "with contextlib.redirect_stdout(out):\n"
         "    status = main()\n"
         "used = 'threadpoolctl' in sys.modules\n"
+        "import gc\nfrozen = gc.get_freeze_count()\n"
         "from threadpoolctl import threadpool_info\n"
         "blas = [i['num_threads'] for i in threadpool_info() if i['user_api'] == 'blas']\n"
         "print(json.dumps({'status': status, 'loaded': loaded, 'used': used, 'blas': blas,"
-        " 'doc': json.loads(out.getvalue())}))\n"
+        " 'frozen': frozen, 'doc': json.loads(out.getvalue())}))\n"
     )
     environ = {k: v for k, v in os.environ.items() if k != _blas.VARIABLE}
     done = subprocess.run([sys.executable, "-c", code], cwd=REPO, capture_output=True,
@@ -110,7 +111,12 @@ def test_map_as_the_program_starts_one_blas_thread_and_gives_the_same_result(cap
     run = _program()
     assert run["status"] == 0 and not run["loaded"]
     assert run["blas"] == [1] and not run["used"]  # one thread from the start, no threadpoolctl
+    assert run["frozen"] > 10_000  # the program's objects frozen for the exit's collection
+    import gc
+
+    frozen = gc.get_freeze_count()
     assert main([*MAP, "--json"]) == 0  # in process: numpy imported, threadpoolctl's limit
+    assert gc.get_freeze_count() == frozen  # (nothing frozen: the process goes on)
     here = json.loads(capsys.readouterr().out)
     assert _without_times(run["doc"]) == _without_times(here)
     # a user's own value is kept: then the run limits the BLAS with threadpoolctl

@@ -9,6 +9,7 @@ all, see :mod:`urdf_accuracy._outputs`).
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import re
 import sys
@@ -136,7 +137,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     Args:
         argv: The arguments (without the program name); None means ``sys.argv[1:]``, run
             as the program: then ``map`` starts numpy's BLAS on one thread (before numpy is
-            imported, see :mod:`urdf_accuracy._blas`) rather than limit it later.
+            imported, see :mod:`urdf_accuracy._blas`) rather than limit it later, and at the
+            end the objects are frozen for the garbage collector (``gc.freeze``), so that the
+            interpreter's exit does not search them all for cycles (30-60 ms of ``map``'s
+            CPU time here).
 
     Returns:
         The exit status: 0 on success, 2 on bad input (or a file that cannot be read or
@@ -168,6 +172,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             return 2
         finally:
             end_command()
+            if program:  # the process ends: its exit need not traverse every object for cycles
+                gc.freeze()
 
 
 def print_error(exc: BaseException) -> None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import csv
 import io
 import json
 import os
@@ -321,6 +320,8 @@ class MappingResult:
         The headers are ``name [unit]``; the first line is ``CSV_MARK``. A formulation
         with details of its own may write its own CSV (the catalogue: the bill of parts).
         """
+        import csv  # (a result written as CSV only)
+
         own = None if self.details is None else self.details.to_csv()
         if own is not None:
             return own
