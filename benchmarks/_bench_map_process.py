@@ -20,6 +20,8 @@ import time
 from pathlib import Path
 
 ARGS = ["map", "robots/vmc_3axis.urdf", "--target", "20um"]
+#: ``--no-loop``: the same with a loop of one generation of 8 (the process outside the loop).
+NO_LOOP = ["--pop", "8", "--gen", "1"]
 
 #: The split inside one process (CPU seconds), printed as JSON by the child. Where the
 #: package has it, BLAS starts single-threaded first, as ``map`` run as the program does.
@@ -142,21 +144,23 @@ def _script() -> list[str]:
     return [script] if script else [sys.executable, "-m", "urdf_accuracy"]
 
 
-def whole_process(repo: Path, path: Path, blas: str | None = None) -> tuple[float, float]:
+def whole_process(
+    repo: Path, path: Path, blas: str | None = None, args: list[str] = ARGS
+) -> tuple[float, float]:
     """Wall and CPU seconds (user + system) of one run of the command, output discarded."""
     # (the console script puts its own folder first on sys.path, not the working folder)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
-    subprocess.run([*_script(), *ARGS], cwd=repo, env=_env(path, blas), check=True,
+    subprocess.run([*_script(), *args], cwd=repo, env=_env(path, blas), check=True,
                    stdout=subprocess.DEVNULL)  # fmt: skip
     wall = time.perf_counter() - start
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     return wall, after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
 
 
-def split(repo: Path, path: Path) -> dict[str, float]:
+def split(repo: Path, path: Path, args: list[str] = ARGS) -> dict[str, float]:
     """The CPU split of one in-process run (the child checks it runs the copy)."""
-    out = subprocess.run([sys.executable, "-P", "-c", SPLIT, *ARGS], cwd=repo, env=_env(path),
+    out = subprocess.run([sys.executable, "-P", "-c", SPLIT, *args], cwd=repo, env=_env(path),
                          check=True, capture_output=True, text=True).stdout  # fmt: skip
     figures = json.loads(out.strip().splitlines()[-1])
     if not str(figures.pop("file")).startswith(str(path)):
@@ -188,7 +192,9 @@ def import_totals(repo: Path, path: Path) -> dict[str, float]:
     return {**groups, "total": total, "modules": count}
 
 
-def map_figures(repo: Path, previous: str, runs: int, steps: list[str] | None = None) -> None:
+def map_figures(
+    repo: Path, previous: str, runs: int, steps: list[str] | None = None, no_loop: bool = False
+) -> None:
     """Print the figures of ``--map`` (see the module docstring).
 
     Args:
@@ -197,8 +203,11 @@ def map_figures(repo: Path, previous: str, runs: int, steps: list[str] | None = 
         runs: Runs of each row (medians; the split and imports: the least).
         steps: Commits between the two, each a row of the whole process (with ``.pyc``), so
             that every change is measured beside the others in the same run.
+        no_loop: Run ``map`` with a loop of one generation of 8 (:data:`NO_LOOP`): the
+            process outside the NSGA-II loop, whose time varies less from run to run.
     """
-    print(f"\nmap's whole process: urdf-accuracy {' '.join(ARGS)}  (median of {runs} runs;")
+    args = [*ARGS, *NO_LOOP] if no_loop else ARGS
+    print(f"\nmap's whole process: urdf-accuracy {' '.join(args)}  (median of {runs} runs;")
     print(
         f"load average {os.getloadavg()[0]:.1f}: CPU seconds are the ones to compare; wall "
         "includes waiting)"
@@ -222,9 +231,9 @@ def map_figures(repo: Path, previous: str, runs: int, steps: list[str] | None = 
         measured = [(f"previous ({previous})", True), ("new (this tree)", True)]
         for _ in range(runs):
             for (label, compiled, blas), path in copies.items():
-                timings[label, compiled, blas].append(whole_process(repo, path, blas))
+                timings[label, compiled, blas].append(whole_process(repo, path, blas, args))
                 if (label, compiled) in measured and blas is None:
-                    splits.setdefault(label, []).append(split(repo, path))
+                    splits.setdefault(label, []).append(split(repo, path, args))
                     imports.setdefault(label, []).append(import_totals(repo, path))
         print(f"{'package':<22} {'.pyc':<5} {'wall (s)':>9} {'CPU (s)':>8}")
         for (label, compiled, _), values in timings.items():

@@ -10,7 +10,8 @@ issue 18 item 5's start-up work; extracted with ``git archive``) beside this tre
 a copy of the package put first on PYTHONPATH: once without ``.pyc`` files (this environment
 sets PYTHONDONTWRITEBYTECODE, so every run compiles the package's sources) and once after
 ``python -m compileall`` (as a normal install has them); ``--steps COMMIT ...`` adds a row
-per commit between them, and a last row runs this tree with ``OPENBLAS_NUM_THREADS=2`` (as
+per commit between them (``--no-loop``: all of it with ``--pop 8 --gen 1``, the process
+outside the NSGA-II loop, which varies less), and a last row runs this tree with ``OPENBLAS_NUM_THREADS=2`` (as
 before ``map`` started numpy's BLAS on one thread). It prints wall and CPU seconds
 (user + system of the child, median of ``--map-runs``), the split inside the process (CPU:
 imports, the formulation's setup, NSGA-II, the exact reference, the rest), the
@@ -83,6 +84,10 @@ def main() -> None:
     parser.add_argument("--map-runs", type=int, default=3)
     parser.add_argument("--previous", default=PREVIOUS, help=f"commit (default {PREVIOUS})")
     parser.add_argument(
+        "--no-loop", action="store_true",
+        help="--map with --pop 8 --gen 1: the process outside the NSGA-II loop",
+    )  # fmt: skip
+    parser.add_argument(
         "--steps", nargs="*", default=[], metavar="COMMIT",
         help="commits between --previous and this tree: a row each (whole process)",
     )  # fmt: skip
@@ -90,7 +95,7 @@ def main() -> None:
     if args.map or args.map_only:
         from _bench_map_process import map_figures
 
-        map_figures(REPO, args.previous, args.map_runs, args.steps)
+        map_figures(REPO, args.previous, args.map_runs, args.steps, args.no_loop)
         if args.map_only:
             return
     print(f"Python {sys.version.split()[0]}, {os.cpu_count()} cores; median of {args.runs} runs")
