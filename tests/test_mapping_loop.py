@@ -12,7 +12,6 @@ from urdf_accuracy.mapping._operators import (
     INFEASIBLE_RANK,
     crowding_distance,
     offspring,
-    sbx,
     survival,
     tournament,
 )
@@ -144,7 +143,8 @@ def test_offspring_are_distinct_new_designs(monkeypatch):
     U[100:] = U[:100]  # equal parents: matings that neither cross nor mutate copy them
     F = rng.random((200, 2))
     calls = []
-    monkeypatch.setattr(_operators, "sbx", lambda *a: calls.append(1) or sbx(*a))
+    crossover = _operators.crossover
+    monkeypatch.setattr(_operators, "crossover", lambda *a: calls.append(1) or crossover(*a))
     children = offspring(U, F, np.zeros(200), np.ones(200), settings, rng, 16)
     assert children.shape == (200, 16) and np.all((children >= 0) & (children <= 1))
     keys = {c.tobytes() for c in np.round(np.vstack([U, children]), 14) + 0.0}

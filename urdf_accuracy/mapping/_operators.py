@@ -202,27 +202,39 @@ def tournament(F, CV, crowd, n: int, rng: np.random.Generator) -> np.ndarray:
 
 def sbx(P1: np.ndarray, P2: np.ndarray, settings: NsgaSettings, rng: np.random.Generator):
     """Simulated binary crossover (pymoo's) on matings (rows of P1, P2) in [0, 1]."""
-    m, n = P1.shape
-    zeros, ones = np.zeros(n), np.ones(n)
+    children = crossover(np.stack([P1, P2]).astype(float), settings, rng)
+    return children[0], children[1]
+
+
+def crossover(P: np.ndarray, settings: NsgaSettings, rng: np.random.Generator) -> np.ndarray:
+    """Simulated binary crossover (pymoo's) of the parents P, shape (2, m, n), in [0, 1].
+
+    Returns:
+        The children, shape (2, m, n): of mating i, ``[0, i]`` takes the place of parent
+        ``P[0, i]`` and ``[1, i]`` of ``P[1, i]``; a mating that does not cross (probability
+        ``1 - crossover_prob``, drawn per mating after the crossover, as pymoo's Crossover)
+        copies its parents.
+    """
+    _, m, n = P.shape
     column = np.ones((m, 1))
     Q = cross_sbx(
-        np.stack([P1, P2]).astype(float),
-        zeros,
-        ones,
+        P,
+        np.zeros(n),
+        np.ones(n),
         settings.crossover_eta * column,
         0.5 * column,
         0.5 * column,
         random_state=rng,
     )
     mate = rng.random(m) < settings.crossover_prob  # per mating, as pymoo's Crossover
-    return np.where(mate[:, None], Q[0], P1), np.where(mate[:, None], Q[1], P2)
+    return np.where(mate[None, :, None], Q, P)
 
 
 def mutate(U: np.ndarray, settings: NsgaSettings, rng: np.random.Generator) -> np.ndarray:
     """Polynomial mutation (pymoo's) in [0, 1] (each variable with ``mutation_prob``)."""
     m, n = U.shape
     return mut_pm(
-        U.astype(float),
+        np.asarray(U, dtype=float),  # read, not changed
         np.zeros(n),
         np.ones(n),
         np.full(m, settings.mutation_eta),
@@ -248,8 +260,8 @@ def offspring(U, F, CV, crowd, settings: NsgaSettings, rng, n: int) -> np.ndarra
         bred = need + spare(need) if attempt == 0 else need
         matings = (bred + 1) // 2
         parents = tournament(F, CV, crowd, 2 * matings, rng).reshape(2, matings)
-        c1, c2 = sbx(U[parents[0]], U[parents[1]], settings, rng)
-        new = mutate(np.vstack([c1, c2])[:bred], settings, rng)
+        bred_children = crossover(U[parents], settings, rng).reshape(2 * matings, n)
+        new = mutate(bred_children[:bred], settings, rng)
         fresh = np.flatnonzero(_fresh(np.vstack([U, children]), new))[:need]
         children = np.vstack([children, new[fresh]])
         if len(children) == pop:
