@@ -141,6 +141,7 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
         ``(kept indices (pop,), rank (pop,), crowding (pop,))``.
     """
     feasible = np.flatnonzero(CV <= 0.0)
+    F_feasible = F if len(feasible) == len(F) else F[feasible]
     kept, ranks, crowds = [], [], []
     count = 0
     fronts: list[np.ndarray] = []
@@ -149,11 +150,11 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
     # crowding where it has two objectives: a cut keeps that order.
     crowding = _sorted_crowding if two else crowding_distance
     if feasible.size and two:  # the first front alone fills the population?
-        first = first_front(F[feasible])
+        first = first_front(F_feasible)
         if len(first) >= pop:
             fronts = [first]
     if feasible.size and not fronts:
-        fronts = pareto_fronts(F[feasible])
+        fronts = pareto_fronts(F_feasible)
     for r, front in enumerate(fronts):
         members = feasible[front]
         crowd = crowding(F[members])
@@ -262,7 +263,8 @@ def offspring(U, F, CV, crowd, settings: NsgaSettings, rng, n: int) -> np.ndarra
         parents = tournament(F, CV, crowd, 2 * matings, rng).reshape(2, matings)
         bred_children = crossover(U[parents], settings, rng).reshape(2 * matings, n)
         new = mutate(bred_children[:bred], settings, rng)
-        fresh = np.flatnonzero(_fresh(np.vstack([U, children]), new))[:need]
+        known = np.vstack([U, children]) if len(children) else U
+        fresh = np.flatnonzero(_fresh(known, new))[:need]
         children = np.vstack([children, new[fresh]])
         if len(children) == pop:
             return children
