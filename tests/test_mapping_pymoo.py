@@ -244,3 +244,19 @@ def test_archive_buffered_adds_give_the_nondominated_set():
         seen.append(F[CV <= 0])
     assert set(map(tuple, archive.F)) == _brute_nondominated(np.vstack(seen))
     assert archive._waiting == 0 and not archive._pending
+
+
+def test_sorted_crowding_of_two_objectives_is_the_general_formula():
+    from urdf_accuracy.mapping._operators import _sorted_crowding
+
+    rng = np.random.default_rng(14)
+    for trial in range(50):
+        x = np.sort(rng.random(int(rng.integers(3, 200))))
+        F = np.column_stack([x, 1.0 - np.sqrt(x)])
+        if trial % 2:
+            F = np.round(F, 2)
+        span = np.abs(F[-1] - F[0])
+        if not np.all(span > 0):
+            continue
+        general = (np.abs(F[2:] - F[:-2]) / span).sum(axis=1) / 2.0
+        np.testing.assert_array_equal(_sorted_crowding(F)[1:-1], general)  # bit for bit

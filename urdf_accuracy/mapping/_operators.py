@@ -121,7 +121,13 @@ def _sorted_crowding(F: np.ndarray) -> np.ndarray:
     if not np.all(span > 0):
         return np.zeros(n)
     out = np.empty(n)
-    out[1:-1] = (np.abs(F[2:] - F[:-2]) / span).sum(axis=1) / 2.0
+    if F.shape[1] == 2:  # the two objectives' terms added elementwise (the same sum)
+        f0, f1 = F[:, 0], F[:, 1]
+        gap = np.abs(f0[2:] - f0[:-2]) / span[0]
+        gap += np.abs(f1[2:] - f1[:-2]) / span[1]
+        out[1:-1] = gap / 2.0
+    else:
+        out[1:-1] = (np.abs(F[2:] - F[:-2]) / span).sum(axis=1) / 2.0
     out[0] = out[-1] = np.inf
     return out
 
