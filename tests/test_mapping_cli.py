@@ -138,7 +138,11 @@ def test_config_file_sets_cost_per_unit(tmp_path, vmc):
         ({"seed": -1}, MappingConfigError, r"seed: must be a whole number >= 0"),
         ({"mutation_prob": 1.5}, MappingConfigError, r"mutation probability: must be a number"),
         ({"crossover_eta": 0}, MappingConfigError, r"crossover eta: must be a positive"),
-        ({"formulation": "magic"}, MappingConfigError, r"valid formulations: paper, tolerance"),
+        (
+            {"formulation": "magic"},
+            MappingConfigError,
+            r"no formulation .magic.; valid: paper, tolerance",
+        ),
     ],
 )
 def test_bad_settings(vmc, kwargs, error, match):

@@ -25,7 +25,7 @@ def check_formulation(name: object) -> str:
 
     if name not in FORMULATIONS:
         raise MappingConfigError(
-            "formulation", name, f"valid formulations: {', '.join(FORMULATIONS)}"
+            "formulation", name, f"no formulation {name!r}; valid: {', '.join(FORMULATIONS)}"
         )
     return str(name)
 
