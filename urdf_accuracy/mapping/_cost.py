@@ -22,11 +22,6 @@ from .._units import parse_quantity
 from ..error_model import ErrorParameter
 from ..exceptions import MappingConfigError, ParameterNotFound, QuantityError
 
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
-
 KINDS = ("length", "angle")
 
 
@@ -246,6 +241,10 @@ def read_mapping_config(path: str | os.PathLike) -> dict[str, object]:
         text = path.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise fail(f"cannot be read as UTF-8 text: {exc}") from None
+    if sys.version_info >= (3, 11):  # imported here: a run without a cost file needs none
+        import tomllib
+    else:  # pragma: no cover
+        import tomli as tomllib
     try:
         content = json.loads(text) if path.suffix.lower() == ".json" else tomllib.loads(text)
     except (ValueError, tomllib.TOMLDecodeError) as exc:

@@ -80,10 +80,12 @@ def first_front(F: np.ndarray) -> np.ndarray:
     before[:1] = np.inf
     np.minimum.accumulate(f1[:-1], out=before[1:])
     on = f1 < before
-    same = (f0[1:] == f0[:-1]) & (f1[1:] == f1[:-1])  # equal to the point before
+    same = f0[1:] == f0[:-1]
+    same &= f1[1:] == f1[:-1]  # equal to the point before
     if same.any():  # a run of equal points shares its first point's verdict
-        start = np.flatnonzero(np.concatenate([[True], ~same]))
-        on = np.repeat(on[start], np.diff(np.append(start, len(F))))
+        start = np.arange(len(F))
+        start[1:][same] = 0
+        on = on[np.maximum.accumulate(start)]
     return order[on]
 
 
@@ -157,8 +159,13 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
     crowding = _sorted_crowding if two else crowding_distance
     if feasible.size and two:  # the first front alone fills the population?
         first = first_front(F_feasible)
-        if len(first) >= pop:
-            fronts = [first]
+        if len(first) >= pop:  # (9 generations in 10): it alone, cut to the population
+            members = feasible[first]
+            crowd = crowding(F[members])
+            if len(members) > pop:
+                members = members[np.sort(np.argsort(-crowd, kind="stable")[:pop])]
+                crowd = crowding(F[members])
+            return members, np.zeros(pop, dtype=np.int64), crowd
     if feasible.size and not fronts:
         fronts = pareto_fronts(F_feasible)
     for r, front in enumerate(fronts):
@@ -191,8 +198,10 @@ def tournament(F, CV, crowd, n: int, rng: np.random.Generator) -> np.ndarray:
     """
     a, b = rng.integers(0, len(F), (2, n))
     coin = rng.random(n) < 0.5
-    cv_a, cv_b = CV[a], CV[b]
-    either = (cv_a > 0) | (cv_b > 0)
+    some_infeasible = bool((CV > 0).any())  # else no pair is judged by violation
+    if some_infeasible:
+        cv_a, cv_b = CV[a], CV[b]
+        either = (cv_a > 0) | (cv_b > 0)
     if F.shape[1] == 2:  # the objectives one at a time: elementwise, no reduction over 2
         f0a, f0b, f1a, f1b = F[a, 0], F[b, 0], F[a, 1], F[b, 1]
         a_dom = (f0a <= f0b) & (f1a <= f1b) & ((f0a < f0b) | (f1a < f1b))
@@ -202,8 +211,11 @@ def tournament(F, CV, crowd, n: int, rng: np.random.Generator) -> np.ndarray:
         b_dom = np.all(F[b] <= F[a], axis=1) & np.any(F[b] < F[a], axis=1)
     crowd_a, crowd_b = crowd[a], crowd[b]
     neither = ~(a_dom | b_dom)
-    a_wins = np.where(either, cv_a < cv_b, a_dom | (neither & (crowd_a > crowd_b)))
-    tie = np.where(either, cv_a == cv_b, neither & (crowd_a == crowd_b))
+    a_wins = a_dom | (neither & (crowd_a > crowd_b))
+    tie = neither & (crowd_a == crowd_b)
+    if some_infeasible:
+        a_wins = np.where(either, cv_a < cv_b, a_wins)
+        tie = np.where(either, cv_a == cv_b, tie)
     return np.where(a_wins | (tie & coin), a, b)
 
 
