@@ -157,6 +157,29 @@ def test_offspring_are_distinct_new_designs(monkeypatch):
     assert same.shape == (20, 16) and len(calls) == 3
 
 
+def test_offspring_breed_spares_in_one_round(monkeypatch):
+    from urdf_accuracy.mapping import _operators
+
+    settings = NsgaSettings(pop=200)
+    calls, mated = [], []
+    crossover = _operators.crossover
+
+    def counted(P, *a):
+        calls.append(1)
+        mated.append(P.shape[1])
+        return crossover(P, *a)
+
+    monkeypatch.setattr(_operators, "crossover", counted)
+    rng = np.random.default_rng(3)
+    for _ in range(20):  # distinct parents: the ~2 % of children that copy one are covered
+        U, F = rng.random((200, 16)), rng.random((200, 2))
+        calls.clear()
+        children = offspring(U, F, np.zeros(200), np.ones(200), settings, rng, 16)
+        assert len(children) == 200 and len(calls) == 1
+    assert mated[-1] == (200 + _operators.spare(200)) // 2 == 110  # a tenth more children
+    assert _operators.spare(16) == 2 and _operators.spare(1) == 2
+
+
 @pytest.mark.parametrize("collide", [False, True])
 def test_fresh_designs_against_a_set_of_byte_keys(collide, monkeypatch):
     from urdf_accuracy.mapping import _operators
