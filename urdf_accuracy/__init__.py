@@ -16,9 +16,9 @@ types. They are imported on first use, so ``import urdf_accuracy`` stays fast.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from ._lazy import lazy_names
 from ._version import __version__
 
 #: ``{public name: the stage subpackage that defines it}``.
@@ -103,18 +103,7 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> Any:
-    if name in _NAMES:
-        value = getattr(importlib.import_module(f".{_NAMES[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    if name in _SUBPACKAGES:
-        return importlib.import_module(f".{name}", __name__)
-    raise AttributeError(f"module 'urdf_accuracy' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted([*__all__, *_SUBPACKAGES])
+__getattr__, __dir__ = lazy_names(globals(), _NAMES, _SUBPACKAGES)
 
 
 if TYPE_CHECKING:  # for type checkers and IDEs: the same names, eagerly

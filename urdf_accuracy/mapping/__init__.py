@@ -14,8 +14,9 @@ catalogue's modules.
 
 from __future__ import annotations
 
-import importlib
 from typing import TYPE_CHECKING
+
+from .._lazy import lazy_names
 
 #: ``{public name: the private module that defines it}`` (pymoo's adapters in
 #: :mod:`._pymoo` are imported with pymoo on first use).
@@ -88,16 +89,7 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str) -> object:
-    if name in _NAMES:
-        value = getattr(importlib.import_module(f".{_NAMES[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(__all__)
+__getattr__, __dir__ = lazy_names(globals(), _NAMES)
 
 
 if TYPE_CHECKING:  # for type checkers and IDEs: the same names, eagerly
