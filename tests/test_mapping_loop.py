@@ -180,13 +180,8 @@ def test_offspring_breed_spares_in_one_round(monkeypatch):
     assert _operators.spare(16) == 2 and _operators.spare(1) == 2
 
 
-@pytest.mark.parametrize("collide", [False, True])
-def test_fresh_designs_against_a_set_of_byte_keys(collide, monkeypatch):
-    from urdf_accuracy.mapping import _operators
+def test_fresh_designs_against_a_set_of_byte_keys():
     from urdf_accuracy.mapping._operators import _fresh
-
-    if collide:  # every design hashed alike: the byte-for-byte path
-        monkeypatch.setattr(_operators, "_MIX", np.zeros(64, np.uint64))
 
     rng = np.random.default_rng(9)
     known = np.round(rng.random((40, 3)), 1)

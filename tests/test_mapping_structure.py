@@ -14,7 +14,7 @@ from urdf_accuracy.mapping import NsgaSettings, ToleranceFormulation
 from urdf_accuracy.mapping._exact import ExactSolver
 from urdf_accuracy.mapping._hypervolume import curve_area, staircase_area
 from urdf_accuracy.mapping._loosen import loosen_active, raise_tolerances
-from urdf_accuracy.mapping._operators import crowding_distance, mutate, pareto_ranks, sbx
+from urdf_accuracy.mapping._operators import crossover, crowding_distance, mutate, pareto_ranks
 from urdf_accuracy.mapping._rows import prune
 from urdf_accuracy.mapping._slsqp import solve_level_slsqp
 
@@ -136,7 +136,7 @@ def test_operators_stay_in_the_unit_box():
     P1, P2 = rng.random((200, 7)), rng.random((200, 7))
     P1[:, 0] = P2[:, 0] = 0.0  # on a bound
     P2[:, 1] = P1[:, 1]  # equal parents: nothing to cross
-    C1, C2 = sbx(P1, P2, settings, rng)
+    C1, C2 = crossover(np.stack([P1, P2]), settings, rng)
     M = mutate(C1, settings, rng)
     for X in (C1, C2, M):
         assert X.shape == P1.shape and np.all((X >= 0) & (X <= 1))

@@ -160,21 +160,12 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
     if feasible.size and two:  # the first front alone fills the population?
         first = first_front(F_feasible)
         if len(first) >= pop:  # (9 generations in 10): it alone, cut to the population
-            members = feasible[first]
-            crowd = crowding(F[members])
-            if len(members) > pop:
-                members = members[np.sort(np.argsort(-crowd, kind="stable")[:pop])]
-                crowd = crowding(F[members])
+            members, crowd = _cut(F, feasible[first], pop, crowding, two)
             return members, np.zeros(pop, dtype=np.int64), crowd
     if feasible.size and not fronts:
         fronts = pareto_fronts(F_feasible)
     for r, front in enumerate(fronts):
-        members = feasible[front]
-        crowd = crowding(F[members])
-        if count + len(members) > pop:
-            best = np.argsort(-crowd, kind="stable")[: pop - count]
-            members = members[np.sort(best) if two else best]
-            crowd = crowding(F[members])
+        members, crowd = _cut(F, feasible[front], pop - count, crowding, two)
         kept.append(members)
         ranks.append(np.full(len(members), r, dtype=np.int64))
         crowds.append(crowd)
@@ -188,6 +179,21 @@ def survival(F: np.ndarray, CV: np.ndarray, pop: int):
         ranks.append(np.full(len(infeasible), INFEASIBLE_RANK, dtype=np.int64))
         crowds.append(np.zeros(len(infeasible)))
     return np.concatenate(kept), np.concatenate(ranks), np.concatenate(crowds)
+
+
+def _cut(F, members: np.ndarray, room: int, crowding, two: bool):
+    """The members of a front kept where ``room`` designs fit, and their crowding.
+
+    A front that does not fit whole keeps its least crowded members, in the front's order
+    where it has two objectives (sorted: the crowding of the kept ones by the sorted
+    formula), and their crowding is recomputed among themselves (see :func:`survival`).
+    """
+    crowd = crowding(F[members])
+    if len(members) > room:
+        best = np.argsort(-crowd, kind="stable")[:room]
+        members = members[np.sort(best) if two else best]
+        crowd = crowding(F[members])
+    return members, crowd
 
 
 def tournament(F, CV, crowd, n: int, rng: np.random.Generator) -> np.ndarray:
@@ -217,12 +223,6 @@ def tournament(F, CV, crowd, n: int, rng: np.random.Generator) -> np.ndarray:
         a_wins = np.where(either, cv_a < cv_b, a_wins)
         tie = np.where(either, cv_a == cv_b, tie)
     return np.where(a_wins | (tie & coin), a, b)
-
-
-def sbx(P1: np.ndarray, P2: np.ndarray, settings: NsgaSettings, rng: np.random.Generator):
-    """Simulated binary crossover (pymoo's) on matings (rows of P1, P2) in [0, 1]."""
-    children = crossover(np.stack([P1, P2]).astype(float), settings, rng)
-    return children[0], children[1]
 
 
 def crossover(P: np.ndarray, settings: NsgaSettings, rng: np.random.Generator) -> np.ndarray:
@@ -296,33 +296,14 @@ def spare(need: int) -> int:
     return 2 * max(1, -(-need // 20))
 
 
-#: Odd 64-bit multipliers of a design's words in its hash (see :func:`_fresh`).
-_MIX = (np.arange(1, 2 * 4096, 2, dtype=np.uint64) * np.uint64(0x9E3779B97F4A7C15)) | np.uint64(1)
-
-
 def _fresh(known: np.ndarray, new: np.ndarray) -> np.ndarray:
     """Which new designs duplicate neither a known one nor an earlier new one, (len(new),).
 
-    A design's identity is its values rounded to 1e-14 (-0 is 0), compared byte for byte.
-    Each design's 64-bit words are hashed by one integer product with odd multipliers
-    (exact modulo 2^64, so equal designs have equal hashes), and the hashes sorted (stable:
-    of equal designs the first comes first); a design whose hash equals the one before it
-    in that order is a repeat where their bytes agree. Where two designs that differ share
-    a hash, every design is compared by its bytes (one sort of the rows as bytes).
+    A design's identity is its values rounded to 1e-14 (-0 is 0), compared byte for byte:
+    one sort of the rows as bytes, each distinct row's first occurrence kept.
     """
-    rows = np.round(np.vstack([known, new]), 14)
-    rows += 0.0
-    hashes = rows.view(np.uint64) @ _MIX[: rows.shape[1]]
-    order = np.argsort(hashes, kind="stable")
-    ordered = hashes[order]
-    tie = np.flatnonzero(ordered[1:] == ordered[:-1])
-    first = np.ones(len(rows), bool)
-    if len(tie):
-        later, earlier = order[tie + 1], order[tie]
-        if not np.array_equal(rows[later], rows[earlier]):  # a collision: by bytes
-            keys = np.ascontiguousarray(rows).view(np.dtype((np.void, rows.shape[1] * 8)))
-            first[:] = False
-            first[np.unique(keys.ravel(), return_index=True)[1]] = True
-        else:
-            first[later] = False
+    rows = np.round(np.vstack([known, new]), 14) + 0.0
+    keys = np.ascontiguousarray(rows).view(np.dtype((np.void, rows.shape[1] * 8))).ravel()
+    first = np.zeros(len(rows), bool)
+    first[np.unique(keys, return_index=True)[1]] = True
     return first[len(known) :]
