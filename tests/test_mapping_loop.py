@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from _loosen_reference import raise_one_by_one
 
 from urdf_accuracy.mapping import NsgaSettings
 from urdf_accuracy.mapping._loosen import raise_tolerances
@@ -15,23 +16,6 @@ from urdf_accuracy.mapping._operators import (
     survival,
     tournament,
 )
-
-
-def _raise_one_by_one(T, rows, limits, orders, upper):
-    """The loosening as it reads, one design and one row at a time (the reference)."""
-    T = np.array(T, dtype=float)
-    load = T @ rows.T  # the same starting loads as the kernel's
-    for i in range(len(T)):
-        for k in orders[i]:
-            step = np.inf
-            for r in range(len(rows)):
-                if rows[r, k] > 0:
-                    step = min(step, (limits[i, r] - load[i, r]) / rows[r, k])
-            step = max(step, 0.0)
-            new = min(T[i, k] + step, upper[k])
-            load[i] += (new - T[i, k]) * rows[:, k]
-            T[i, k] = new
-    return T
 
 
 @pytest.mark.parametrize("n_rows", [0, 1, 4, 17, 40, 120])
@@ -46,7 +30,7 @@ def test_raise_tolerances_is_the_loosening_one_row_at_a_time(n_rows):
     limits = (T @ rows.T) * rng.uniform(0.9, 1.6, (pop, n_rows))  # some rows over their limit
     limits[:, : min(2, n_rows)] = (T @ rows.T)[:, : min(2, n_rows)]  # some exactly at it
     orders = np.argsort(rng.random((pop, n)), axis=1)[:, :5]  # two tolerances not raised
-    expected = _raise_one_by_one(T, rows, limits, orders, upper)
+    expected = raise_one_by_one(T, rows, limits, orders, upper)
     got = raise_tolerances(T, rows, limits, orders, upper)
     assert np.array_equal(got, expected)
     untouched = np.ones((pop, n), bool)
@@ -56,7 +40,7 @@ def test_raise_tolerances_is_the_loosening_one_row_at_a_time(n_rows):
     own = np.broadcast_to((T @ rows.T).max(axis=1, initial=0.0)[:, None], (pop, n_rows))
     same = np.broadcast_to(np.arange(n), (pop, n))
     assert np.array_equal(raise_tolerances(T, rows, own, same, upper),
-                          _raise_one_by_one(T, rows, own, same, upper))  # fmt: skip
+                          raise_one_by_one(T, rows, own, same, upper))  # fmt: skip
 
 
 def test_raise_tolerances_with_a_tolerance_listed_twice():
@@ -66,7 +50,7 @@ def test_raise_tolerances_with_a_tolerance_listed_twice():
     limits = (T @ rows.T) * rng.uniform(1.0, 1.5, (12, 9))
     orders = rng.integers(0, 4, (12, 6))  # repeats: a tolerance raised again after others
     upper = np.full(4, 3.0)
-    expected = _raise_one_by_one(T, rows, limits, orders, upper)
+    expected = raise_one_by_one(T, rows, limits, orders, upper)
     assert np.array_equal(raise_tolerances(T, rows, limits, orders, upper), expected)
 
 

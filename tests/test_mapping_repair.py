@@ -19,6 +19,7 @@ from urdf_accuracy.mapping import ToleranceFormulation, _raise
 from urdf_accuracy.mapping._loosen import raise_tolerances
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
+from _loosen_reference import raise_one_by_one
 from _previous_repair import previous_repair
 
 ROBOTS = Path(__file__).resolve().parents[1] / "robots"
@@ -71,22 +72,6 @@ def test_the_repair_and_its_figures_are_the_previous_ones_call_by_call():
         assert rng.bit_generator.state == state  # the draws are the generator's given
 
 
-def _one_by_one(T, rows, limits, orders, upper):
-    """The loosening as it reads (as tests/test_mapping_loop.py's reference)."""
-    T = np.array(T, dtype=float)
-    load = T @ rows.T
-    for i in range(len(T)):
-        for k in orders[i]:
-            step = np.inf
-            for r in range(len(rows)):
-                if rows[r, k] > 0:
-                    step = min(step, (limits[i, r] - load[i, r]) / rows[r, k])
-            new = min(T[i, k] + max(step, 0.0), upper[k])
-            load[i] += (new - T[i, k]) * rows[:, k]
-            T[i, k] = new
-    return T
-
-
 def _case(seed: int, n_rows: int, pop: int = 40, n: int = 9):
     rng = np.random.default_rng(seed)
     rows = rng.random((n_rows, n)) ** 2
@@ -109,7 +94,7 @@ def test_the_moves_are_the_loop_at_every_edge(n_rows):
         table = _raise.step_table(rows, upper)
         assert table is not None
         moved = _raise.raise_moving(T, *table, (T @ rows.T).T.copy(), limits.T, orders)
-        assert _same(moved, _one_by_one(T, rows, limits, orders, upper))
+        assert _same(moved, raise_one_by_one(T, rows, limits, orders, upper))
         assert _same(raise_tolerances(T, rows, limits, orders, upper), moved)
     empty = _raise.raise_moving(T, *table, (T @ rows.T).T.copy(), limits.T, orders[:, :0])
     assert _same(empty, T)  # no step: nothing moves
@@ -126,7 +111,7 @@ def test_the_moves_decline_where_they_would_not_be_the_loop():
         load = (designs @ rows.T).T.copy()
         assert _raise.raise_moving(designs, *table, load, bounds.T, orders) is None
         assert np.array_equal(load, (designs @ rows.T).T)  # untouched
-        expected = _one_by_one(designs, rows, bounds, orders, upper)
+        expected = raise_one_by_one(designs, rows, bounds, orders, upper)
         assert _same(raise_tolerances(designs, rows, bounds, orders, upper), expected)
     assert _raise.step_table(rows[:0], upper) is None
     assert _raise.step_table(np.vstack([rows] * 3), upper) is None  # 9 rows
