@@ -198,7 +198,7 @@ class EveryRow:
 
     def __init__(self, matrices: Sequence[np.ndarray], upper: np.ndarray):
         self.matrices = list(matrices)
-        self.blocks = [m[np.arange(len(m))] for m in self.matrices]  # C-contiguous copies
+        self.blocks = [np.array(m, order="C") for m in self.matrices]  # C-contiguous copies
         self.matrix = np.vstack([*self.blocks, np.zeros((0, len(upper)))])
         self.upper = upper
         self.table = step_table(self.matrix, upper)
