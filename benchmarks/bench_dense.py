@@ -153,13 +153,7 @@ def scan_child(robot: Path, poses: int, previous: bool) -> dict:
     code = SCAN_CHILD.format(
         bench=str(REPO / "benchmarks"), robot=str(robot), poses=poses, previous=previous
     )
-    env = {**os.environ, "PYTHONPATH": str(REPO)}
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=REPO
-    )
-    if out.returncode:
-        raise SystemExit(out.stderr.strip().splitlines()[-1])
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    return run_child(code)
 
 
 def scan_main(machines: list[str], sizes: list[int], previous: bool) -> None:
